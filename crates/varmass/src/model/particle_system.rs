@@ -11,7 +11,7 @@ use super::error::ModelError;
 use super::kinematics::Kinematics;
 use super::particle::{Condition, Dimension, Particle, Trigger};
 use super::simulation::{EventAction, Model};
-use super::stream::StreamKind;
+use super::stream::{RateLaw, StreamKind};
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
 use crate::math::Vec3;
 
@@ -58,6 +58,13 @@ pub struct ParticleSystem {
     starts: Vec<Vec<usize>>,
     /// Whether each event has fired in this run (time events fire once).
     fired: Vec<bool>,
+    /// For each stream, when its reservoir runs dry if that time is known
+    /// in closed form though its law has no end (see
+    /// [`ParticleSystem::refresh`]), s.
+    predicted_end_s: Vec<Option<f64>>,
+    /// The events' specifications, kept up to date by `refresh` (the
+    /// integrator reads them at every step).
+    specs: Vec<EventSpec>,
 }
 
 impl ParticleSystem {
@@ -149,8 +156,11 @@ impl ParticleSystem {
             }
         }
         let fired = vec![false; events.len()];
+        let specs = vec![EventSpec::time(f64::INFINITY, false); events.len()];
         let mut system = Self {
             fired,
+            predicted_end_s: vec![None; n],
+            specs,
             d,
             mass,
             transferred,
@@ -190,8 +200,18 @@ impl ParticleSystem {
     /// Time, position, velocity and mass at (t, y).
     #[inline(always)]
     pub fn kinematics(&self, t: f64, y: &DynState) -> Kinematics {
+        if self.d == 1 {
+            Self::kinematics_in::<1>(t, y)
+        } else {
+            Self::kinematics_in::<3>(t, y)
+        }
+    }
+
+    /// [`Self::kinematics`] for D position components (1: on the z axis).
+    #[inline(always)]
+    fn kinematics_in<const D: usize>(t: f64, y: &DynState) -> Kinematics {
         let s = y.as_slice();
-        let (position_m, velocity_m_s) = if self.d == 1 {
+        let (position_m, velocity_m_s) = if D == 1 {
             (Vec3::new(0.0, 0.0, s[0]), Vec3::new(0.0, 0.0, s[1]))
         } else {
             (Vec3::new(s[0], s[1], s[2]), Vec3::new(s[3], s[4], s[5]))
@@ -200,7 +220,7 @@ impl ParticleSystem {
             t_s: t,
             position_m,
             velocity_m_s,
-            mass_kg: s[self.mass],
+            mass_kg: s[2 * D],
         }
     }
 
@@ -307,14 +327,116 @@ impl ParticleSystem {
         }
     }
 
+    /// The right-hand side for D position components (1 or 3): the state
+    /// is [position (D), velocity (D), m, transferred (n), impulse (D)?].
+    #[inline(always)]
+    fn rhs_in<const D: usize>(&self, t: f64, y: &DynState, dydt: &mut DynState) {
+        let kin = Self::kinematics_in::<D>(t, y);
+        let mut force = Vec3::zeros();
+        for f in &self.config.forces {
+            force += f.force_n(&kin);
+        }
+        let track = self.impulse.is_some();
+        // Σ momentum fluxes (8.14) + F, integrated when the impulse is tracked.
+        let mut flux = force;
+        let mut dm = 0.0;
+        let out = dydt.as_mut_slice();
+        let n = self.config.streams.len();
+        let rates = &mut out[2 * D + 1..2 * D + 1 + n];
+        let streams = self.config.streams.iter().zip(&self.active);
+        for ((stream, (&active, &started)), rate) in streams
+            .zip(&self.started_at_s)
+            .map(|((s, a), t0)| (s, (a, t0)))
+            .zip(rates.iter_mut())
+        {
+            let q = if active {
+                stream.rate.rate_kg_s(t - started, &kin)
+            } else {
+                0.0
+            };
+            *rate = q;
+            if q == 0.0 {
+                continue;
+            }
+            let w = stream.velocity.relative_m_s(&kin);
+            let signed_q = match stream.kind {
+                StreamKind::Expel => -q,
+                StreamKind::Absorb => q,
+            };
+            force += w * signed_q;
+            dm += signed_q;
+            if track {
+                flux += (kin.velocity_m_s + w) * signed_q;
+            }
+        }
+        let (motion, rest) = out.split_at_mut(2 * D);
+        if D == 1 {
+            motion[0] = kin.velocity_m_s.z;
+            motion[1] = force.z / kin.mass_kg;
+        } else {
+            for i in 0..3 {
+                motion[i] = kin.velocity_m_s[i];
+                motion[3 + i] = force[i] / kin.mass_kg;
+            }
+        }
+        rest[0] = dm;
+        if track {
+            let impulse = &mut rest[1 + n..1 + n + D];
+            if D == 1 {
+                impulse[0] = flux.z;
+            } else {
+                impulse.copy_from_slice(flux.as_slice());
+            }
+        }
+    }
+
+    /// When stream `k` ends, if known as a time, s: its law's end on the
+    /// stream's clock, or the predicted end of an exponential law.
+    fn end_time_s(&self, k: usize) -> Option<f64> {
+        match self.config.streams[k].rate.end_time_s() {
+            Some(end) => Some(self.started_at_s[k] + end),
+            None => self.predicted_end_s[k],
+        }
+    }
+
+    /// Brings the predicted ends and the event specifications up to date
+    /// with the streams that run now, at (t, y).
+    ///
+    /// An exponential law q = alpha m (8.37) that is the only stream running
+    /// gives dm/dt = −alpha m, so from mass m with a remaining reservoir r it
+    /// runs dry after τ = −ln(1 − r/m) / alpha. Its emptying is then a time
+    /// event, landed on exactly, rather than a zero of the integrated mass
+    /// to locate (which costs a dense output and carries the integration
+    /// error into the burnout time). With another stream running, the mass
+    /// law is not known in closed form and the emptying stays a state event.
+    fn refresh(&mut self, t: f64, y: &DynState) {
+        let running = self.active.iter().filter(|a| **a).count();
+        for (k, stream) in self.config.streams.iter().enumerate() {
+            self.predicted_end_s[k] = match (&stream.rate, stream.reservoir_kg) {
+                (RateLaw::Exponential { alpha_per_s }, Some(reservoir))
+                    if self.active[k] && running == 1 && stream.kind == StreamKind::Expel =>
+                {
+                    let remaining = reservoir - y[self.transferred + k];
+                    let m = y[self.mass];
+                    (remaining > 0.0 && remaining < m && *alpha_per_s > 0.0)
+                        .then(|| t - (-remaining / m).ln_1p() / alpha_per_s)
+                }
+                _ => None,
+            };
+        }
+        for i in 0..self.events.len() {
+            self.specs[i] = self.entry_spec(&self.events[i]);
+        }
+    }
+
     fn entry_spec(&self, entry: &EventEntry) -> EventSpec {
         let terminal = entry.action != EventAction::Record;
         match entry.role {
             // A law that ends by itself ends no later than its reservoir
             // (checked when built): a time event. Otherwise the reservoir
             // running dry is a zero of reservoir - transferred.
-            Role::StreamEmpty(k) => match self.config.streams[k].rate.end_time_s() {
-                Some(end) => EventSpec::time(self.started_at_s[k] + end, terminal),
+            Role::StreamEmpty(k) => match self.end_time_s(k) {
+                Some(end) => EventSpec::time(end, terminal),
                 None => EventSpec::state(Crossing::Falling, terminal),
             },
             Role::SeparationAtTime(j) => match self.config.separations[j].trigger {
@@ -337,55 +459,11 @@ impl OdeSystem for ParticleSystem {
 
     /// (8.16)/(8.18): m dv/dt = F − Σ_out q w + Σ_in q w; dm/dt = Σ_in q − Σ_out q.
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
-        let kin = self.kinematics(t, y);
-        let mut force = self.external_force_n(&kin);
-        let mut flux = if self.impulse.is_some() {
-            force
-        } else {
-            Vec3::zeros()
-        };
-        let mut dm = 0.0;
-        let out = dydt.as_mut_slice();
-        for (k, s) in self.config.streams.iter().enumerate() {
-            let q = if self.active[k] {
-                s.rate.rate_kg_s(t - self.started_at_s[k], &kin)
-            } else {
-                0.0
-            };
-            out[self.transferred + k] = q;
-            if q == 0.0 {
-                continue;
-            }
-            let w = s.velocity.relative_m_s(&kin);
-            let sign = match s.kind {
-                StreamKind::Expel => -1.0,
-                StreamKind::Absorb => 1.0,
-            };
-            force += w * (sign * q);
-            dm += sign * q;
-            if self.impulse.is_some() {
-                flux += (kin.velocity_m_s + w) * (sign * q);
-            }
-        }
-        let accel = force / kin.mass_kg;
+        // One body per dimension, so that the state's indices are constants.
         if self.d == 1 {
-            out[0] = kin.velocity_m_s.z;
-            out[1] = accel.z;
+            self.rhs_in::<1>(t, y, dydt);
         } else {
-            for i in 0..3 {
-                out[i] = kin.velocity_m_s[i];
-                out[3 + i] = accel[i];
-            }
-        }
-        out[self.mass] = dm;
-        if let Some(j) = self.impulse {
-            if self.d == 1 {
-                out[j] = flux.z;
-            } else {
-                for i in 0..3 {
-                    out[j + i] = flux[i];
-                }
-            }
+            self.rhs_in::<3>(t, y, dydt);
         }
     }
 
@@ -394,7 +472,7 @@ impl OdeSystem for ParticleSystem {
     }
 
     fn event_spec(&self, index: usize) -> EventSpec {
-        self.entry_spec(&self.events[index])
+        self.specs[index]
     }
 
     fn event_value(&mut self, index: usize, t: f64, y: &DynState) -> f64 {
@@ -472,6 +550,7 @@ impl Model for ParticleSystem {
             Role::SeparationAtTime(j) => self.separate(j, t, y),
             Role::Watch(_) => {}
         }
+        self.refresh(t, y);
     }
 
     fn note_fired(&mut self, index: usize) {
@@ -486,10 +565,7 @@ impl Model for ParticleSystem {
                 Role::StreamEmpty(k) => {
                     let stream = &self.config.streams[k];
                     self.active[k]
-                        && (stream
-                            .rate
-                            .end_time_s()
-                            .is_some_and(|end| at(self.started_at_s[k] + end))
+                        && (self.end_time_s(k).is_some_and(at)
                             || stream
                                 .reservoir_kg
                                 .is_some_and(|r| r - s[self.transferred + k] <= 1e-12 * r.max(1.0)))
@@ -516,6 +592,8 @@ impl Model for ParticleSystem {
             self.active[k] = s.starts_active;
             self.started_at_s[k] = if s.starts_active { t0 } else { f64::INFINITY };
         }
+        let (t, y) = self.initial();
+        self.refresh(t, &y);
     }
 
     fn state_names(&self) -> Vec<String> {

@@ -1,0 +1,192 @@
+//! Issue 5: what the general model does to be fast must not change its
+//! physics. An exponential burn that runs alone ends at a time known in
+//! closed form, t_f = ln(m / (m − r)) / alpha ((8.37), (8.43)): the model
+//! lands on it as a time event instead of locating the zero of the
+//! integrated mass. These tests hold the burnout time to the closed form,
+//! far tighter than a located zero could (it carried the integration error,
+//! 1.3e-10 s late on scenario A), and check that the state event is kept
+//! where the closed form does not hold.
+
+use varmass::analytic::{multistage_delta_v_m_s, second_problem_summary, BurnLaw};
+use varmass::integrate::{Options, Solver};
+use varmass::math::Vec3;
+use varmass::model::{
+    simulate, Burn, Exhaust, Force, MassStream, Particle, RateLaw, Rocket, RunOutcome, Stage,
+    StreamVelocity, Watch,
+};
+
+fn run(system: &mut varmass::model::ParticleSystem, t_end: f64) -> RunOutcome {
+    let mut solver = Solver::new(Options::new(Default::default(), 1e-10, 1e-10)).unwrap();
+    simulate(system, &mut solver, t_end, &mut ()).unwrap()
+}
+
+fn event_time(run: &RunOutcome, name: &str) -> f64 {
+    run.events
+        .iter()
+        .find(|e| e.name == name)
+        .unwrap_or_else(|| panic!("no {name} in {:?}", run.events))
+        .t
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+#[test]
+fn issue_5_exponential_burnout_lands_on_the_closed_form_time() {
+    // Scenario A: 1000 kg, 750 kg of propellant, alpha 0.05/s, w 2000 m/s, g 9.81.
+    let stage = Stage {
+        name: "engine".into(),
+        dry_mass_kg: 250.0,
+        propellant_mass_kg: 750.0,
+        exhaust: Exhaust::Speed {
+            exhaust_speed_m_s: 2000.0,
+        },
+        burn: Burn::Exponential { alpha_per_s: 0.05 },
+    };
+    let mut system = Rocket::vertical(vec![stage])
+        .force(Force::UniformGravity { gravity_m_s2: 9.81 })
+        .watch(Watch::apogee(true))
+        .build()
+        .unwrap();
+    let outcome = run(&mut system, 1e4);
+    let exact = second_problem_summary(
+        &varmass::analytic::Rocket {
+            dry_mass_kg: 250.0,
+            propellant_mass_kg: 750.0,
+            exhaust_speed_m_s: 2000.0,
+            burn_law: BurnLaw::Exponential { alpha_per_s: 0.05 },
+        },
+        9.81,
+    )
+    .unwrap();
+    let burnout = event_time(&outcome, "burnout");
+    assert!(
+        relative(burnout, exact.burnout_time_s) < 1e-14,
+        "burnout at {burnout} s, closed form {} s",
+        exact.burnout_time_s
+    );
+    let apogee = outcome.y[0];
+    assert!(
+        relative(apogee, exact.ceiling_m) < 1e-12,
+        "apogee {apogee} m, closed form {} m",
+        exact.ceiling_m
+    );
+    assert!(relative(outcome.t, exact.apogee_time_s) < 1e-12);
+}
+
+#[test]
+fn issue_5_second_exponential_stage_is_timed_from_its_ignition_mass() {
+    // Two exponential stages in free space: stage 2 ignites at staging with
+    // the mass left after the first stage's dry mass is dropped; its burnout
+    // comes ln(m2 / (m2 − p2)) / alpha2 later, and the total delta-v is
+    // Tsiolkovsky's sum.
+    let stage = |name: &str, dry: f64, propellant: f64, alpha: f64, w: f64| Stage {
+        name: name.into(),
+        dry_mass_kg: dry,
+        propellant_mass_kg: propellant,
+        exhaust: Exhaust::Speed {
+            exhaust_speed_m_s: w,
+        },
+        burn: Burn::Exponential { alpha_per_s: alpha },
+    };
+    let mut rocket = Rocket::vertical(vec![
+        stage("first", 300.0, 2000.0, 0.08, 2600.0),
+        stage("second", 80.0, 500.0, 0.2, 3100.0),
+    ]);
+    rocket.payload_mass_kg = 120.0;
+    let mut system = rocket.build().unwrap();
+    let outcome = run(&mut system, 500.0);
+    let m0: f64 = 300.0 + 2000.0 + 80.0 + 500.0 + 120.0;
+    let staging_exact = (m0 / (m0 - 2000.0)).ln() / 0.08;
+    let m2: f64 = 80.0 + 500.0 + 120.0;
+    let burnout_exact = staging_exact + (m2 / (m2 - 500.0)).ln() / 0.2;
+    let staging = event_time(&outcome, "staging");
+    let burnout = event_time(&outcome, "burnout");
+    assert!(
+        relative(staging, staging_exact) < 1e-14,
+        "staging {staging}"
+    );
+    assert!(
+        relative(burnout, burnout_exact) < 1e-13,
+        "burnout {burnout}"
+    );
+    let dv = multistage_delta_v_m_s(
+        &[
+            varmass::analytic::Stage {
+                dry_mass_kg: 300.0,
+                propellant_mass_kg: 2000.0,
+                exhaust_speed_m_s: 2600.0,
+            },
+            varmass::analytic::Stage {
+                dry_mass_kg: 80.0,
+                propellant_mass_kg: 500.0,
+                exhaust_speed_m_s: 3100.0,
+            },
+        ],
+        120.0,
+    )
+    .unwrap();
+    let v_burnout = outcome
+        .events
+        .iter()
+        .find(|e| e.name == "burnout")
+        .unwrap()
+        .y[1];
+    assert!(relative(v_burnout, dv) < 1e-10, "v {v_burnout}, dv {dv}");
+}
+
+#[test]
+fn issue_5_exponential_burn_beside_another_stream_stays_a_located_event() {
+    // An exponential tank drains while a constant stream also expels mass:
+    // m no longer follows exp(−alpha t), so the closed-form time would be
+    // wrong; the emptying must be located from the integrated mass. The
+    // time of emptying solves r(t) = reservoir with dm/dt = −alpha m − q,
+    // m(t) = (m0 + q/alpha) e^(−alpha t) − q/alpha, r(t) = ∫ alpha m dt.
+    let (m0, alpha, q, reservoir) = (1000.0_f64, 0.05, 2.0, 300.0);
+    let jet = |name: &str, rate: RateLaw, tank: f64| {
+        MassStream::expel(
+            name,
+            rate,
+            StreamVelocity::Relative(Vec3::new(0.0, 0.0, -1500.0)),
+            tank,
+        )
+    };
+    let mut system = Particle::one_dimensional(0.0, 0.0, m0)
+        .dry_mass(m0 - reservoir - 200.0)
+        .stream(jet(
+            "tank",
+            RateLaw::Exponential { alpha_per_s: alpha },
+            reservoir,
+        ))
+        .stream(jet(
+            "vernier",
+            RateLaw::Constant {
+                rate_kg_s: q,
+                duration_s: 100.0,
+            },
+            200.0,
+        ))
+        .build()
+        .unwrap();
+    let outcome = run(&mut system, 90.0);
+    // r(t) = alpha ∫ m = (m0 + q/alpha)(1 − e^(−alpha t)) − q t; solve r = reservoir.
+    let r = |t: f64| (m0 + q / alpha) * (1.0 - (-alpha * t).exp()) - q * t;
+    let (mut lo, mut hi) = (0.0, 90.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if r(mid) < reservoir {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let exact = 0.5 * (lo + hi);
+    let alone = (m0 / (m0 - reservoir)).ln() / alpha;
+    assert!(relative(exact, alone) > 1e-3, "the two times must differ");
+    let emptied = event_time(&outcome, "tank empty");
+    assert!(
+        relative(emptied, exact) < 1e-9,
+        "tank empty at {emptied} s, exact {exact} s"
+    );
+}
