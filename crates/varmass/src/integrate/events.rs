@@ -1,9 +1,16 @@
 //! What happens after an accepted step: state events located on the dense
 //! output (Brent), time events, grid and every-step output, and the lazy
 //! construction of the dense output.
+//!
+//! States interpolated here are written into the stage scratch state
+//! `Work::y_stage` (free once the step and its dense output are built)
+//! rather than into fresh copies: a copy of a whole `DynState` is 264 bytes,
+//! a `memcpy` call, and the end of a solve is reported as a small
+//! `(time, reason)` with the final state in that scratch state, because a
+//! returned `Outcome` was moved (copied) after every step, ended or not.
 
 use super::options::Method;
-use super::outcome::{Outcome, SolveError, StopReason};
+use super::outcome::{Outcome, StopReason};
 use super::root::brent;
 use super::solver::{Run, Solver};
 use super::stages;
@@ -13,8 +20,9 @@ use super::system::{Crossing, EventKind, EventRecord, Observer, OdeSystem, Outpu
 impl<S: State> Solver<S> {
     /// Events, output and the end test after the step (t_old -> t_new).
     /// `stepped` is false when t moved onto a stop lying within round-off
-    /// of t_old without a step (the state is unchanged). Returns the outcome
-    /// when the solve ends here.
+    /// of t_old without a step (the state is unchanged). Returns the time
+    /// and the reason when the solve ends here, with the state there in
+    /// `run.work.y_stage` (see [`Solver::end_outcome`]).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn after_step<Sys, O>(
         &mut self,
@@ -25,7 +33,7 @@ impl<S: State> Solver<S> {
         t_end: f64,
         run: &mut Run<'_, S, O>,
         stepped: bool,
-    ) -> Result<Option<Outcome<S>>, SolveError<S>>
+    ) -> Option<(f64, StopReason)>
     where
         Sys: OdeSystem<State = S>,
         O: Observer<S>,
@@ -70,11 +78,11 @@ impl<S: State> Solver<S> {
                     };
                     let tol = 0.5 * event_tol * smallest_t.max(1.0);
                     let dense = &run.dense;
-                    let mut y_probe = *y_new;
+                    let y_probe = &mut run.work.y_stage;
                     let (t_root, evals) = brent(
                         |tt| {
-                            dense.eval(tt, &mut y_probe);
-                            sys.event_value(i, tt, &y_probe)
+                            dense.eval(tt, y_probe);
+                            sys.event_value(i, tt, y_probe)
                         },
                         t_old,
                         t_new,
@@ -93,15 +101,15 @@ impl<S: State> Solver<S> {
         }
         for k in 0..self.hits.len() {
             let (t_hit, index) = self.hits[k];
-            let y_hit = if t_hit == t_new {
-                *y_new
+            // The grid samples first: they use y_stage as scratch too.
+            self.emit_grid_until(sys, run, t_hit, y_new, t_new, stepped);
+            if t_hit == t_new {
+                run.work.y_stage.assign_from(y_new);
             } else {
                 self.ensure_dense(sys, run);
-                let mut y_hit = *y_new;
-                run.dense.eval(t_hit, &mut y_hit);
-                y_hit
-            };
-            self.emit_grid_until(sys, run, t_hit, y_new, t_new, stepped);
+                run.dense.eval(t_hit, &mut run.work.y_stage);
+            }
+            let y_hit = run.work.y_stage;
             let terminal = sys.event_spec(index).terminal;
             run.observer.event(&EventRecord {
                 index,
@@ -131,13 +139,7 @@ impl<S: State> Solver<S> {
                 if run.mode == OutputMode::EveryStep {
                     run.observer.sample(t_hit, &y_hit);
                 }
-                return Ok(Some(self.finish(
-                    t_hit,
-                    y_hit,
-                    StopReason::Event { index },
-                    run,
-                    0.0,
-                )));
+                return Some((t_hit, StopReason::Event { index }));
             }
         }
         self.emit_grid_until(sys, run, t_new, y_new, t_new, stepped);
@@ -145,15 +147,21 @@ impl<S: State> Solver<S> {
             run.observer.sample(t_new, y_new);
         }
         if t_new == t_end {
-            return Ok(Some(self.finish(
-                t_new,
-                *y_new,
-                StopReason::EndTime,
-                run,
-                0.0,
-            )));
+            run.work.y_stage.assign_from(y_new);
+            return Some((t_new, StopReason::EndTime));
         }
-        Ok(None)
+        None
+    }
+
+    /// The outcome of a solve that [`after_step`](Self::after_step) ended at
+    /// (`t`, `stop`), with its state from `run.work.y_stage`.
+    pub(super) fn end_outcome<O>(
+        &self,
+        (t, stop): (f64, StopReason),
+        run: &Run<'_, S, O>,
+        next_step_s: f64,
+    ) -> Outcome<S> {
+        self.finish(t, run.work.y_stage, stop, run, next_step_s)
     }
 
     /// Delivers the grid samples up to and including `t_until`.
@@ -180,15 +188,13 @@ impl<S: State> Solver<S> {
             if dir * (tg - t_until) > 0.0 {
                 return;
             }
-            let y_out = if tg == t_new || !stepped {
-                *y_new
+            if tg == t_new || !stepped {
+                run.observer.sample(tg, y_new);
             } else {
                 self.ensure_dense(sys, run);
-                let mut y_out = *y_new;
-                run.dense.eval(tg, &mut y_out);
-                y_out
-            };
-            run.observer.sample(tg, &y_out);
+                run.dense.eval(tg, &mut run.work.y_stage);
+                run.observer.sample(tg, &run.work.y_stage);
+            }
             run.grid_next += 1;
         }
     }
@@ -213,14 +219,14 @@ impl<S: State> Solver<S> {
         if run.dense_ready {
             return;
         }
-        let (t, h, y) = (run.dense.t_old, run.dense.h, run.dense.y_old);
+        // The step is (dense.t_old, dense.y_old) -> (+ dense.h, work.y_new).
         match self.options.method {
             Method::Dop853 => {
-                stages::dop853_dense(sys, &mut run.work, &mut run.dense, t, &y, h);
+                stages::dop853_dense(sys, &mut run.work, &mut run.dense);
                 run.stats.rhs_evals += 3;
             }
-            Method::Dopri5 => stages::dopri5_dense(&run.work, &mut run.dense, t, &y, h),
-            Method::Rk4 => stages::hermite_dense(&run.work, &mut run.dense, t, &y, h),
+            Method::Dopri5 => stages::dopri5_dense(&run.work, &mut run.dense),
+            Method::Rk4 => stages::hermite_dense(&run.work, &mut run.dense),
         }
         run.dense_ready = true;
     }

@@ -235,8 +235,8 @@ impl<S: State> Solver<S> {
                     // without a step, and keep the controller's step.
                     let t_old = t;
                     t = t_stop;
-                    if let Some(out) = self.after_step(sys, t, &y, t_old, t_end, run, false)? {
-                        return Ok(out);
+                    if let Some(end) = self.after_step(sys, t, &y, t_old, t_end, run, false) {
+                        return Ok(self.end_outcome(end, run, 0.0));
                     }
                     std::mem::swap(&mut self.g_old, &mut self.g_new);
                     continue;
@@ -363,10 +363,8 @@ impl<S: State> Solver<S> {
             run.dense.h = h_step;
             run.dense.y_old.assign_from(&y);
             y.assign_from(&run.work.y_new);
-            if let Some(out) = self.after_step(sys, t_new, &y, t, t_end, run, true)? {
-                let mut out = out;
-                out.next_step_s = h_new;
-                return Ok(out);
+            if let Some(end) = self.after_step(sys, t_new, &y, t, t_end, run, true) {
+                return Ok(self.end_outcome(end, run, h_new));
             }
             let (first, rest) = run.work.k.split_at_mut(1);
             first[0].assign_from(&rest[f_slot - 1]);

@@ -6,7 +6,7 @@
 //! codes do.
 
 use super::dop853_coefficients as d8;
-use super::state::State;
+use super::state::{lanes_of, State};
 use super::system::OdeSystem;
 
 /// Stage derivatives and scratch states of one solver.
@@ -40,6 +40,9 @@ impl<S: State> Work<S> {
 /// out = y + h · Σ c_j k_j over the given terms.
 #[inline(always)]
 fn combine<S: State, const M: usize>(out: &mut S, y: &S, h: f64, terms: [(f64, &S); M]) {
+    if combine_lanes::<S, M, 4>(out, y, h, &terms) || combine_lanes::<S, M, 8>(out, y, h, &terms) {
+        return;
+    }
     let y = y.as_slice();
     let n = y.len();
     let out = &mut out.as_mut_slice()[..n];
@@ -57,6 +60,47 @@ fn combine<S: State, const M: usize>(out: &mut S, y: &S, h: f64, terms: [(f64, &
         }
         out[i] = (y[i] + h * acc) + h_last * stages[M - 1][i];
     }
+}
+
+/// [`combine`] over the first `L` storage values, a loop the compiler
+/// unrolls and vectorises, when the states fit in them (a [`DynState`] of
+/// at most `L` components; never an array). The used components get the
+/// same operations in the same order as in [`combine`]'s loop; the padding
+/// gets zeros. Returns false, having done nothing, when they do not fit.
+///
+/// [`DynState`]: super::state::DynState
+#[inline(always)]
+fn combine_lanes<S: State, const M: usize, const L: usize>(
+    out: &mut S,
+    y: &S,
+    h: f64,
+    terms: &[(f64, &S); M],
+) -> bool {
+    if out.dim() != y.dim() {
+        return false;
+    }
+    let mut states = [y; M];
+    for (state, (_, k)) in states.iter_mut().zip(terms) {
+        *state = k;
+    }
+    let Some((y, stages)) = lanes_of::<S, M, L>(y, states) else {
+        return false;
+    };
+    let Some(out) = out.padded_mut::<L>() else {
+        return false;
+    };
+    let h_last = h * terms[M - 1].0;
+    let mut acc = [0.0; L];
+    for m in 0..M - 1 {
+        let c = terms[m].0;
+        for i in 0..L {
+            acc[i] += c * stages[m][i];
+        }
+    }
+    for i in 0..L {
+        out[i] = (y[i] + h * acc[i]) + h_last * stages[M - 1][i];
+    }
+    true
 }
 
 /// Evaluates stage `s` of DOP853 from the earlier stages listed in `terms`.
@@ -110,19 +154,38 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
     }
     // Hairer's combined 5th/3rd-order estimate:
     // err = |h| Σ(e5/sk)² / sqrt(n (Σ(e5/sk)² + 0.01 Σ(e3/sk)²)).
+    let n = y.dim();
+    let (err5, err3) =
+        match dop853_error_lanes::<_, 4>(w, y).or_else(|| dop853_error_lanes::<_, 8>(w, y)) {
+            Some(sums) => sums,
+            None => dop853_error_sums(w, y),
+        };
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+}
+
+/// The stages DOP853's error estimate combines.
+const ERROR_STAGES: [usize; 8] = [0, 5, 6, 7, 8, 9, 10, 11];
+
+/// Σ(e5/sk)² and Σ(e3/sk)² of DOP853's error estimate, over the components
+/// of `y`.
+#[inline(always)]
+fn dop853_error_sums<S: State>(w: &Work<S>, y: &S) -> (f64, f64) {
     let y0 = y.as_slice();
     let n = y0.len();
     let y1 = &w.y_new.as_slice()[..n];
     let (rtol, atol) = (&w.rtol.as_slice()[..n], &w.atol.as_slice()[..n]);
     let mut err5 = 0.0;
     let mut err3 = 0.0;
-    const IDX: [usize; 8] = [0, 5, 6, 7, 8, 9, 10, 11];
-    let stages: [&[f64]; 8] = IDX.map(|j| &k[j].as_slice()[..n]);
+    let stages: [&[f64]; 8] = ERROR_STAGES.map(|j| &w.k[j].as_slice()[..n]);
     for i in 0..n {
         let sk = atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs());
         let mut e5 = 0.0;
         let mut e3 = 0.0;
-        for (m, &j) in IDX.iter().enumerate() {
+        for (m, &j) in ERROR_STAGES.iter().enumerate() {
             let kj = stages[m][i];
             e5 += d8::E5[j] * kj;
             e3 += d8::E3[j] * kj;
@@ -130,11 +193,37 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
         err5 += (e5 / sk) * (e5 / sk);
         err3 += (e3 / sk) * (e3 / sk);
     }
-    let mut deno = err5 + 0.01 * err3;
-    if deno <= 0.0 {
-        deno = 1.0;
+    (err5, err3)
+}
+
+/// [`dop853_error_sums`] with the stage combinations e5, e3 over the first
+/// `L` storage values when the states fit in them (see `combine_lanes`),
+/// the same operations in the same order; the sums run over the used
+/// components only (the padding's scale sk is 0). `None` when they do not
+/// fit.
+#[inline(always)]
+fn dop853_error_lanes<S: State, const L: usize>(w: &Work<S>, y: &S) -> Option<(f64, f64)> {
+    let k = &w.k;
+    let states = ERROR_STAGES.map(|j| &k[j]);
+    let (y0, stages) = lanes_of::<S, 8, L>(y, states)?;
+    let (_, [y1, rtol, atol]) = lanes_of::<S, 3, L>(y, [&w.y_new, &w.rtol, &w.atol])?;
+    let mut e5 = [0.0; L];
+    let mut e3 = [0.0; L];
+    for (m, &j) in ERROR_STAGES.iter().enumerate() {
+        let (c5, c3) = (d8::E5[j], d8::E3[j]);
+        for i in 0..L {
+            e5[i] += c5 * stages[m][i];
+            e3[i] += c3 * stages[m][i];
+        }
     }
-    h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+    let mut err5 = 0.0;
+    let mut err3 = 0.0;
+    for i in 0..y.dim() {
+        let sk = atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs());
+        err5 += (e5[i] / sk) * (e5[i] / sk);
+        err3 += (e3[i] / sk) * (e3[i] / sk);
+    }
+    Some((err5, err3))
 }
 
 // Dormand–Prince 5(4) tableau (HNW I, Table II.5.2).
@@ -322,6 +411,16 @@ impl<S: State> Dense<S> {
     pub fn eval(&self, t: f64, out: &mut S) {
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
+        // Fixed lengths for a short `DynState`: see `combine_lanes`.
+        let done = match self.count {
+            3 => self.eval_lanes::<3, 4>(s, s1, out) || self.eval_lanes::<3, 8>(s, s1, out),
+            4 => self.eval_lanes::<4, 4>(s, s1, out) || self.eval_lanes::<4, 8>(s, s1, out),
+            7 => self.eval_lanes::<7, 4>(s, s1, out) || self.eval_lanes::<7, 8>(s, s1, out),
+            _ => false,
+        };
+        if done {
+            return;
+        }
         let y_old = self.y_old.as_slice();
         let n = y_old.len();
         let out = &mut out.as_mut_slice()[..n];
@@ -340,58 +439,130 @@ impl<S: State> Dense<S> {
         }
     }
 
-    /// Sets the first three (cubic Hermite) coefficients from the step's end
-    /// values and slopes.
-    fn set_hermite(&mut self, t: f64, h: f64, y: &S, y_new: &S, f_old: &S, f_new: &S) {
-        self.t_old = t;
-        self.h = h;
-        self.y_old = *y;
-        let (y0, y1) = (y.as_slice(), y_new.as_slice());
-        let (f0, f1) = (f_old.as_slice(), f_new.as_slice());
-        for i in 0..y0.len() {
+    /// [`eval`](Self::eval) with `C` coefficients over the first `L` storage
+    /// values, when the states fit in them; the same operations in the same
+    /// order for the used components, zeros for the padding. Returns false,
+    /// having done nothing, when they do not fit.
+    #[inline(always)]
+    fn eval_lanes<const C: usize, const L: usize>(&self, s: f64, s1: f64, out: &mut S) -> bool {
+        let mut states = [&self.y_old; C];
+        for (state, c) in states.iter_mut().zip(&self.coefficients) {
+            *state = c;
+        }
+        if out.dim() != self.y_old.dim() {
+            return false;
+        }
+        let Some((y_old, coefficients)) = lanes_of::<S, C, L>(&self.y_old, states) else {
+            return false;
+        };
+        let Some(out) = out.padded_mut::<L>() else {
+            return false;
+        };
+        let mut acc = [0.0; L];
+        for j in (0..C).rev() {
+            let factor = if j % 2 == 0 { s } else { s1 };
+            for i in 0..L {
+                acc[i] += coefficients[j][i];
+                acc[i] *= factor;
+            }
+        }
+        for i in 0..L {
+            out[i] = y_old[i] + acc[i];
+        }
+        true
+    }
+
+    /// Sets the first three (cubic Hermite) coefficients of the step from
+    /// `y_old` (already in place, as are `t_old` and `h`) to `y_new` from the
+    /// end values and slopes.
+    fn set_hermite(&mut self, y_new: &S, f_old: &S, f_new: &S) {
+        let h = self.h;
+        let n = self.y_old.dim();
+        let (y0, y1) = (self.y_old.as_slice(), &y_new.as_slice()[..n]);
+        let (f0, f1) = (&f_old.as_slice()[..n], &f_new.as_slice()[..n]);
+        let [c0, c1, c2, ..] = &mut self.coefficients;
+        let (c0, c1, c2) = (
+            &mut c0.as_mut_slice()[..n],
+            &mut c1.as_mut_slice()[..n],
+            &mut c2.as_mut_slice()[..n],
+        );
+        for i in 0..n {
             let dy = y1[i] - y0[i];
             let bspl = h * f0[i] - dy;
-            self.coefficients[0].as_mut_slice()[i] = dy;
-            self.coefficients[1].as_mut_slice()[i] = bspl;
-            self.coefficients[2].as_mut_slice()[i] = dy - h * f1[i] - bspl;
+            c0[i] = dy;
+            c1[i] = bspl;
+            c2[i] = dy - h * f1[i] - bspl;
         }
         self.count = 3;
     }
 }
 
-/// Builds DOP853's 7th-order dense output of the accepted step (t, y) ->
-/// (t + h, y_new), with k[12] = f(t + h, y_new). 3 evaluations.
+/// Builds DOP853's 7th-order dense output of the accepted step (t_old,
+/// y_old) -> (t_old + h, y_new) of `dense`, with k[12] = f(t_old + h,
+/// y_new). 3 evaluations.
 pub(crate) fn dop853_dense<Sys: OdeSystem>(
     sys: &mut Sys,
     w: &mut Work<Sys::State>,
     dense: &mut Dense<Sys::State>,
-    t: f64,
-    y: &Sys::State,
-    h: f64,
 ) {
+    let (t, h, y) = (dense.t_old, dense.h, &dense.y_old);
     stage8!(sys, w, t, y, h, 13; 0, 6, 7, 8, 9, 10, 11, 12);
     stage8!(sys, w, t, y, h, 14; 0, 5, 6, 7, 10, 11, 12, 13);
     stage8!(sys, w, t, y, h, 15; 0, 5, 6, 7, 8, 12, 13, 14);
-    dense.set_hermite(t, h, y, &w.y_new, &w.k[0], &w.k[12]);
+    dense.set_hermite(&w.y_new, &w.k[0], &w.k[12]);
     const IDX: [usize; 12] = [0, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15];
-    let n = y.dim();
+    let n = dense.y_old.dim();
     for r in 0..4 {
+        let out = &mut dense.coefficients[3 + r];
+        if dop853_dense_row::<_, 4>(&w.k, r, h, out) || dop853_dense_row::<_, 8>(&w.k, r, h, out) {
+            continue;
+        }
         for i in 0..n {
             let mut acc = 0.0;
             for &j in IDX.iter() {
                 acc += d8::D[r][j] * w.k[j].as_slice()[i];
             }
-            dense.coefficients[3 + r].as_mut_slice()[i] = h * acc;
+            out.as_mut_slice()[i] = h * acc;
         }
     }
     dense.count = 7;
 }
 
+/// Row `r` of DOP853's dense coefficients 3..7, h Σ D[r][j] k_j, over the
+/// first `L` storage values when the states fit in them (see
+/// `combine_lanes`); false, having done nothing, otherwise.
+#[inline(always)]
+fn dop853_dense_row<S: State, const L: usize>(k: &[S; 16], r: usize, h: f64, out: &mut S) -> bool {
+    const IDX: [usize; 12] = [0, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15];
+    let states = IDX.map(|j| &k[j]);
+    if out.dim() != k[0].dim() {
+        return false;
+    }
+    let Some((_, stages)) = lanes_of::<S, 12, L>(&k[0], states) else {
+        return false;
+    };
+    let Some(out) = out.padded_mut::<L>() else {
+        return false;
+    };
+    let mut acc = [0.0; L];
+    for (m, &j) in IDX.iter().enumerate() {
+        let c = d8::D[r][j];
+        for i in 0..L {
+            acc[i] += c * stages[m][i];
+        }
+    }
+    for i in 0..L {
+        out[i] = h * acc[i];
+    }
+    true
+}
+
 /// Builds DOPRI5's 4th-order dense output (k[6] = f(t + h, y_new)). No evaluation.
-pub(crate) fn dopri5_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>, t: f64, y: &S, h: f64) {
-    dense.set_hermite(t, h, y, &w.y_new, &w.k[0], &w.k[6]);
+pub(crate) fn dopri5_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>) {
+    dense.set_hermite(&w.y_new, &w.k[0], &w.k[6]);
+    let h = dense.h;
     let k = &w.k;
-    for i in 0..y.dim() {
+    for i in 0..dense.y_old.dim() {
         dense.coefficients[3].as_mut_slice()[i] = h
             * (P5_D[0] * k[0].as_slice()[i]
                 + P5_D[2] * k[2].as_slice()[i]
@@ -404,6 +575,74 @@ pub(crate) fn dopri5_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>, t: f64, 
 }
 
 /// Builds the cubic Hermite dense output of an RK4 step (k[4] = f(t + h, y_new)).
-pub(crate) fn hermite_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>, t: f64, y: &S, h: f64) {
-    dense.set_hermite(t, h, y, &w.y_new, &w.k[0], &w.k[4]);
+pub(crate) fn hermite_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>) {
+    dense.set_hermite(&w.y_new, &w.k[0], &w.k[4]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::state::{DynState, DYN_CAPACITY};
+
+    /// A nonlinear system coupling every component to the next.
+    struct Coupled<S>(std::marker::PhantomData<S>);
+
+    impl<S: State> OdeSystem for Coupled<S> {
+        type State = S;
+        fn rhs(&mut self, t: f64, y: &S, dydt: &mut S) {
+            let (y, d) = (y.as_slice(), dydt.as_mut_slice());
+            let n = y.len();
+            for i in 0..n {
+                d[i] = -y[i] * y[(i + 1) % n] + (t + i as f64).sin();
+            }
+        }
+    }
+
+    /// One DOP853 step, its dense output and an interpolation: y_new, the
+    /// error, the seven dense coefficients and the interpolated state.
+    fn step_outputs<S: State>(y: S, rtol: f64, atol: f64) -> (S, f64, Vec<S>, S) {
+        let (t, h) = (0.3, -0.05);
+        let mut sys = Coupled::<S>(std::marker::PhantomData);
+        let mut w = Work::new(y);
+        w.rtol.as_mut_slice().fill(rtol);
+        w.atol.as_mut_slice().fill(atol);
+        sys.rhs(t, &y, &mut w.k[0]);
+        let err = dop853_step(&mut sys, &mut w, t, &y, h, true);
+        sys.rhs(t + h, &w.y_new, &mut w.k[12]);
+        let mut dense = Dense::new(y);
+        dense.t_old = t;
+        dense.h = h;
+        dense.y_old.assign_from(&y);
+        dop853_dense(&mut sys, &mut w, &mut dense);
+        let mut out = y;
+        dense.eval(t + 0.37 * h, &mut out);
+        (w.y_new, err, dense.coefficients.to_vec(), out)
+    }
+
+    /// The array and the `DynState` runs agree bit for bit, and the
+    /// `DynState`'s padding stays zero.
+    fn check<const N: usize>() {
+        let values: [f64; N] = std::array::from_fn(|i| 0.5 + 0.25 * i as f64);
+        let (ya, ea, ca, oa) = step_outputs(values, 1e-9, 1e-11);
+        let (yd, ed, cd, od) = step_outputs(DynState::from_slice(&values).unwrap(), 1e-9, 1e-11);
+        assert!(ea > 0.0 && ea.to_bits() == ed.to_bits(), "{ea} vs {ed}");
+        let bits = |s: &[f64]| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        for (a, d) in std::iter::once((&ya, &yd))
+            .chain(ca.iter().zip(&cd))
+            .chain([(&oa, &od)])
+        {
+            assert_eq!(bits(a.as_slice()), bits(d.as_slice()), "N = {N}");
+            let storage = d.padded::<DYN_CAPACITY>().unwrap();
+            assert!(storage[N..].iter().all(|&v| v == 0.0), "N = {N}");
+        }
+    }
+
+    #[test]
+    fn issue_5_fixed_lane_paths_match_arrays_bit_for_bit() {
+        check::<3>(); // 4 lanes
+        check::<4>();
+        check::<6>(); // 8 lanes
+        check::<8>();
+        check::<12>(); // runtime length
+    }
 }

@@ -34,6 +34,26 @@ pub trait State: Copy + Debug + Send + Sync + 'static {
     fn is_finite(&self) -> bool {
         self.as_slice().iter().all(|v| v.is_finite())
     }
+    /// The first `L` values of the storage, zero padding included, when the
+    /// storage holds at least `L` values, the state's [`dim`](State::dim) is
+    /// at most `L` and every value beyond `dim` is zero (a [`DynState`]);
+    /// `None` otherwise (arrays, whose length the compiler knows already).
+    ///
+    /// The integrators use it to run a [`DynState`]'s arithmetic over a
+    /// length fixed at compile time: loops of a runtime length cost bounds
+    /// checks, trip counts and remainders that cost more than the arithmetic
+    /// of a short state. The padding lanes then compute from padding only,
+    /// zeros times finite coefficients, and stay zero.
+    #[inline(always)]
+    fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
+        None
+    }
+    /// The mutable form of [`padded`](State::padded). Whoever writes through
+    /// it must leave the values beyond `dim` zero.
+    #[inline(always)]
+    fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
+        None
+    }
 }
 
 impl<const N: usize> State for [f64; N] {
@@ -47,7 +67,36 @@ impl<const N: usize> State for [f64; N] {
     }
 }
 
+/// The first `L` storage values of `y` and of each state in `states`, when
+/// every one of them has the length of `y` and fits in `L` values with zero
+/// padding (see [`State::padded`]); `None` otherwise. The equal lengths keep
+/// a longer state's values out of the result's padding.
+#[inline(always)]
+pub(crate) fn lanes_of<'a, S: State, const M: usize, const L: usize>(
+    y: &'a S,
+    states: [&'a S; M],
+) -> Option<(&'a [f64; L], [&'a [f64; L]; M])> {
+    let y_lanes = y.padded::<L>()?;
+    let n = y.dim();
+    let mut lanes = [y_lanes; M];
+    for (lane, state) in lanes.iter_mut().zip(states) {
+        if state.dim() != n {
+            return None;
+        }
+        *lane = state.padded::<L>()?;
+    }
+    Some((y_lanes, lanes))
+}
+
 /// A state whose length is set at run time, stored inline (no heap).
+///
+/// Invariant: every value beyond `len` is zero (of either sign). The
+/// constructors write zeros there, [`State::as_mut_slice`] and `IndexMut`
+/// reach only the first `len` values, [`State::assign_from`] copies the
+/// source's zeros over any longer contents, and the fixed-length arithmetic
+/// of the integrators (through [`State::padded_mut`]) computes the padding
+/// from padding only. [`State::padded`] relies on it, and so does the
+/// derived `PartialEq`, which compares the whole storage.
 #[derive(Clone, Copy, PartialEq)]
 pub struct DynState {
     values: [f64; DYN_CAPACITY],
@@ -98,15 +147,64 @@ impl State for DynState {
     fn as_slice(&self) -> &[f64] {
         &self.values[..self.len]
     }
+    /// The length itself: through `as_slice` it would cost a bounds check.
+    #[inline(always)]
+    fn dim(&self) -> usize {
+        self.len
+    }
+    /// Copies the first 16 values always, and the rest of the longer of the
+    /// two lengths only beyond that: a copy of a runtime length calls
+    /// `memcpy`, one of a fixed 128 bytes is a few vector moves (so is not a
+    /// whole `*self = *other` either, 264 bytes: a `memcpy` call). The fixed
+    /// copy is unconditional because copies of different sizes in two
+    /// branches get merged into one `memcpy` of a selected size. Beyond both
+    /// lengths lie zeros, so the source's padding comes along; when `self`
+    /// was the longer, the source's zeros overwrite its tail, which keeps the
+    /// invariant.
     #[inline(always)]
     fn assign_from(&mut self, other: &Self) {
-        let n = other.len;
-        self.values[..n].copy_from_slice(&other.values[..n]);
-        self.len = n;
+        const FIXED: usize = 16;
+        self.values[..FIXED].copy_from_slice(&other.values[..FIXED]);
+        let n = other.len.max(self.len);
+        if n > FIXED {
+            self.values[FIXED..n].copy_from_slice(&other.values[FIXED..n]);
+        }
+        self.len = other.len;
     }
     #[inline(always)]
     fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.values[..self.len]
+    }
+    /// Tests the first 8 or 16 values (zero padding is finite) when the
+    /// state fits in them, without a loop of a runtime length.
+    #[inline(always)]
+    fn is_finite(&self) -> bool {
+        fn all_finite(values: &[f64]) -> bool {
+            values.iter().fold(true, |all, v| all & v.is_finite())
+        }
+        if let Some(lanes) = self.padded::<8>() {
+            all_finite(lanes)
+        } else if let Some(lanes) = self.padded::<16>() {
+            all_finite(lanes)
+        } else {
+            self.as_slice().iter().all(|v| v.is_finite())
+        }
+    }
+    #[inline(always)]
+    fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
+        if self.len <= L {
+            self.values.first_chunk::<L>()
+        } else {
+            None
+        }
+    }
+    #[inline(always)]
+    fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
+        if self.len <= L {
+            self.values.first_chunk_mut::<L>()
+        } else {
+            None
+        }
     }
 }
 
@@ -136,5 +234,46 @@ mod tests {
         assert_eq!(s.as_slice(), &[1.0, 2.0, 3.0]);
         let err = DynState::zeros(DYN_CAPACITY + 1).unwrap_err();
         assert_eq!(err.requested, DYN_CAPACITY + 1);
+    }
+
+    /// The storage beyond `len`, which must be all zeros.
+    fn padding(s: &DynState) -> &[f64] {
+        &s.values[s.len..]
+    }
+
+    #[test]
+    fn issue_5_dyn_state_padding_stays_zero() {
+        let long: Vec<f64> = (1..=20).map(f64::from).collect();
+        for (from, to) in [(3, 7), (7, 3), (3, 12), (12, 3), (20, 5), (5, 20), (16, 9)] {
+            let mut target = DynState::from_slice(&long[..from]).unwrap();
+            let source = DynState::from_slice(&long[10..10 + to.min(10)]).unwrap();
+            assert!(padding(&target).iter().all(|&v| v == 0.0));
+            target.assign_from(&source);
+            assert_eq!(target.as_slice(), source.as_slice());
+            assert!(padding(&target).iter().all(|&v| v == 0.0), "{from} -> {to}");
+            assert_eq!(target, source);
+        }
+        let mut s = DynState::zeros(5).unwrap();
+        s.as_mut_slice().fill(2.0);
+        s[4] = 3.0;
+        assert!(padding(&s).iter().all(|&v| v == 0.0));
+        assert_eq!(
+            s.padded::<8>().unwrap()[..6],
+            [2.0, 2.0, 2.0, 2.0, 3.0, 0.0]
+        );
+        assert!(s.padded::<4>().is_none());
+        assert!([1.0f64; 3].padded::<8>().is_none());
+    }
+
+    #[test]
+    fn issue_5_dyn_state_is_finite_sees_every_component() {
+        for len in [1, 5, 8, 9, 16, 17, 32] {
+            let mut s = DynState::zeros(len).unwrap();
+            assert!(s.is_finite());
+            s[len - 1] = f64::NAN;
+            assert!(!s.is_finite(), "len {len}");
+            s[len - 1] = f64::NEG_INFINITY;
+            assert!(!s.is_finite(), "len {len}");
+        }
     }
 }
