@@ -421,17 +421,27 @@ impl<S: State> Dense<S> {
         if done {
             return;
         }
+        // The number of coefficients as a constant, so that the nested
+        // product unrolls (for an array, whole).
+        match self.count {
+            0 => self.eval_counted::<0>(s, s1, out),
+            3 => self.eval_counted::<3>(s, s1, out),
+            4 => self.eval_counted::<4>(s, s1, out),
+            _ => self.eval_counted::<7>(s, s1, out),
+        }
+    }
+
+    /// [`eval`](Self::eval) with `C` coefficients, over the components.
+    #[inline(always)]
+    fn eval_counted<const C: usize>(&self, s: f64, s1: f64, out: &mut S) {
         let y_old = self.y_old.as_slice();
         let n = y_old.len();
         let out = &mut out.as_mut_slice()[..n];
-        let count = self.count.min(7);
-        let mut coefficients: [&[f64]; 7] = [&[]; 7];
-        for (j, c) in coefficients.iter_mut().enumerate().take(count) {
-            *c = &self.coefficients[j].as_slice()[..n];
-        }
+        let coefficients: [&[f64]; C] =
+            std::array::from_fn(|j| &self.coefficients[j].as_slice()[..n]);
         for (i, o) in out.iter_mut().enumerate() {
             let mut acc = 0.0;
-            for j in (0..count).rev() {
+            for j in (0..C).rev() {
                 acc += coefficients[j][i];
                 acc *= if j % 2 == 0 { s } else { s1 };
             }
