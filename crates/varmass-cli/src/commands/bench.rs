@@ -7,7 +7,10 @@
 //!
 //! Each solve is [`Simulation::run`](crate::simulation::Simulation::run), the
 //! call `varmass run` makes, with an observer that keeps nothing (no CSV, no
-//! plot, no event records). One untimed solve comes first, as a warm-up.
+//! plot, no event records). Untimed solves come first, for at least
+//! [`WARM_UP_S`] of wall time: without them the first batches ran up to 1.5×
+//! slower than the rest (measured on scenario A, whose solves take 6 µs),
+//! as the processor's clock and caches settle.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -70,6 +73,9 @@ pub struct BenchReport {
     pub steps_accepted: u64,
 }
 
+/// How long the untimed warm-up solves run at least, s.
+pub const WARM_UP_S: f64 = 0.3;
+
 /// Runs the benchmark and prints its JSON.
 pub fn bench(args: &BenchArgs) -> Result<()> {
     let mut scenario = scenario::load(&args.file)?;
@@ -77,6 +83,14 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     let warm_up = scenario
         .simulation
         .run(&settings, &scenario.events, &mut NoObserver)?;
+    let warm_up_start = Instant::now();
+    while warm_up_start.elapsed().as_secs_f64() < WARM_UP_S {
+        black_box(scenario.simulation.run(
+            black_box(&settings),
+            &scenario.events,
+            &mut NoObserver,
+        )?);
+    }
     let batches = args.batches.min(args.repeat);
     let mut cpu = Vec::with_capacity(batches as usize);
     let mut wall = Vec::with_capacity(batches as usize);
