@@ -8,11 +8,11 @@
 //! where the closed form does not hold.
 
 use varmass::analytic::{multistage_delta_v_m_s, second_problem_summary, BurnLaw};
-use varmass::integrate::{Options, Solver};
+use varmass::integrate::{DynState, Method, Options, Solver, State, StepControl};
 use varmass::math::Vec3;
 use varmass::model::{
-    simulate, Burn, Exhaust, Force, MassStream, Particle, RateLaw, Rocket, RunOutcome, Stage,
-    StreamVelocity, Watch,
+    simulate, Burn, Exhaust, Force, MassStream, Model, Particle, ParticleSystem, RateLaw, Rocket,
+    RunOutcome, Stage, StreamVelocity, Watch,
 };
 
 fn run(system: &mut varmass::model::ParticleSystem, t_end: f64) -> RunOutcome {
@@ -188,5 +188,84 @@ fn issue_5_exponential_burn_beside_another_stream_stays_a_located_event() {
     assert!(
         relative(emptied, exact) < 1e-9,
         "tank empty at {emptied} s, exact {exact} s"
+    );
+}
+
+/// Scenario A's single exponential stage with burn constant `alpha`.
+fn exponential_rocket(alpha: f64) -> ParticleSystem {
+    Rocket::vertical(vec![Stage {
+        name: "engine".into(),
+        dry_mass_kg: 250.0,
+        propellant_mass_kg: 750.0,
+        exhaust: Exhaust::Speed {
+            exhaust_speed_m_s: 2000.0,
+        },
+        burn: Burn::Exponential { alpha_per_s: alpha },
+    }])
+    .force(Force::UniformGravity { gravity_m_s2: 9.81 })
+    .stop_on("burnout")
+    .build()
+    .unwrap()
+}
+
+#[test]
+fn issue_5_predicted_burnout_leaves_exactly_the_dry_mass() {
+    // Coarse integrations put an error into the integrated burnt mass; at
+    // the closed-form burnout time the reservoir is empty all the same, so
+    // the mass must be the dry mass and m + burnt the lift-off mass (found
+    // in review: fixed DOPRI5 steps of 5.25 s with alpha 0.2 left the mass
+    // 1.41 kg below the dry mass).
+    let cases = [
+        (Method::Dopri5, StepControl::Fixed { step_s: 5.25 }, 0.2),
+        (Method::Rk4, StepControl::Fixed { step_s: 5.0 }, 0.05),
+        (Method::Dop853, StepControl::Adaptive, 0.05),
+    ];
+    for (method, step_control, alpha) in cases {
+        let mut system = exponential_rocket(alpha);
+        let mut options = Options::new(method, 1e-6, 1e-6);
+        options.step_control = step_control;
+        let mut solver = Solver::new(options).unwrap();
+        let outcome = simulate(&mut system, &mut solver, 1e4, &mut ()).unwrap();
+        let burnout = event_time(&outcome, "burnout");
+        let exact = (1000.0_f64 / 250.0).ln() / alpha;
+        assert!(
+            relative(burnout, exact) < 1e-14,
+            "{method:?}: burnout {burnout}"
+        );
+        let (m, burnt) = (outcome.y[2], outcome.y[3]);
+        assert!(relative(m, 250.0) < 1e-13, "{method:?}: m = {m}");
+        assert!(
+            relative(burnt, 750.0) < 1e-15,
+            "{method:?}: burnt = {burnt}"
+        );
+        assert!(relative(m + burnt, 1000.0) < 1e-13, "{method:?}: m + burnt");
+    }
+}
+
+#[test]
+fn issue_5_a_direct_solve_from_mid_burn_is_prepared_from_its_start() {
+    // Solver::solve straight on the system, from a state part-way through
+    // the burn: after Model::prepare at that state, the burnout comes at
+    // t0 + ln(m0 / (m0 − remaining)) / alpha (found in review: without the
+    // hook the time predicted at reset, from lift-off, was used).
+    let alpha = 0.05;
+    let mut system = exponential_rocket(alpha);
+    let (t0, m0, burnt0) = (10.0, 700.0, 300.0);
+    let mut y0 = DynState::zeros(4).unwrap();
+    y0.as_mut_slice()
+        .copy_from_slice(&[1000.0, 300.0, m0, burnt0]);
+    system.prepare(t0, &y0);
+    let mut solver = Solver::new(Options::new(Method::Dop853, 1e-10, 1e-10)).unwrap();
+    let outcome = solver.solve(&mut system, t0, y0, 200.0, &mut ()).unwrap();
+    let exact = t0 + (m0 / (m0 - (750.0 - burnt0))).ln() / alpha;
+    assert!(
+        relative(outcome.t, exact) < 1e-14,
+        "stopped at {} s, burnout at {exact} s",
+        outcome.t
+    );
+    assert!(
+        relative(outcome.y[3], 750.0) < 1e-9,
+        "burnt {}",
+        outcome.y[3]
     );
 }

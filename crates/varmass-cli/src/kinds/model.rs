@@ -111,6 +111,10 @@ impl<M: Model> Model for WithUserEvents<'_, M> {
         self.fired.iter_mut().for_each(|f| *f = false);
     }
 
+    fn prepare(&mut self, t: f64, y: &DynState) {
+        self.model.prepare(t, y);
+    }
+
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         self.model.pending(t, y).or_else(|| {
             self.events
@@ -176,6 +180,9 @@ impl<M: Model> Model for Borrowed<'_, M> {
     }
     fn reset(&mut self) {
         self.0.reset();
+    }
+    fn prepare(&mut self, t: f64, y: &DynState) {
+        self.0.prepare(t, y);
     }
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         self.0.pending(t, y)

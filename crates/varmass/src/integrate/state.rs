@@ -9,11 +9,45 @@
 
 use std::fmt::Debug;
 
+use sealed::Lanes;
+
 /// The largest number of components a [`DynState`] can hold.
 pub const DYN_CAPACITY: usize = 32;
 
-/// A state vector: a contiguous, fixed-capacity block of `f64`.
-pub trait State: Copy + Debug + Send + Sync + 'static {
+/// The engine's fixed-length views of a state, in a private module so that
+/// no code outside the crate can call them (or implement [`State`], which
+/// requires them): writing through them could break a [`DynState`]'s zero
+/// padding.
+pub(crate) mod sealed {
+    /// Fixed-length views of a state's storage (see [`super::State`]).
+    pub trait Lanes {
+        /// The first `L` values of the storage, zero padding included, when the
+        /// storage holds at least `L` values, the state's `dim` is
+        /// at most `L` and every value beyond `dim` is zero (a `DynState`);
+        /// `None` otherwise (arrays, whose length the compiler knows already).
+        ///
+        /// The integrators use it to run a `DynState`'s arithmetic over a
+        /// length fixed at compile time: loops of a runtime length cost bounds
+        /// checks, trip counts and remainders that cost more than the arithmetic
+        /// of a short state. The padding lanes then compute from padding only,
+        /// zeros times finite coefficients, and stay zero.
+        #[inline(always)]
+        fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
+            None
+        }
+        /// The mutable form of `padded`. Whoever writes through
+        /// it must leave the values beyond `dim` zero.
+        #[inline(always)]
+        fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
+            None
+        }
+    }
+}
+
+/// A state vector: a contiguous, fixed-capacity block of `f64`. It is
+/// implemented for `[f64; N]` and [`DynState`] (and sealed: other types
+/// cannot implement it).
+pub trait State: Copy + Debug + Send + Sync + 'static + sealed::Lanes {
     /// The components as a slice.
     fn as_slice(&self) -> &[f64];
     /// The components as a mutable slice.
@@ -34,27 +68,9 @@ pub trait State: Copy + Debug + Send + Sync + 'static {
     fn is_finite(&self) -> bool {
         self.as_slice().iter().all(|v| v.is_finite())
     }
-    /// The first `L` values of the storage, zero padding included, when the
-    /// storage holds at least `L` values, the state's [`dim`](State::dim) is
-    /// at most `L` and every value beyond `dim` is zero (a [`DynState`]);
-    /// `None` otherwise (arrays, whose length the compiler knows already).
-    ///
-    /// The integrators use it to run a [`DynState`]'s arithmetic over a
-    /// length fixed at compile time: loops of a runtime length cost bounds
-    /// checks, trip counts and remainders that cost more than the arithmetic
-    /// of a short state. The padding lanes then compute from padding only,
-    /// zeros times finite coefficients, and stay zero.
-    #[inline(always)]
-    fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
-        None
-    }
-    /// The mutable form of [`padded`](State::padded). Whoever writes through
-    /// it must leave the values beyond `dim` zero.
-    #[inline(always)]
-    fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
-        None
-    }
 }
+
+impl<const N: usize> sealed::Lanes for [f64; N] {}
 
 impl<const N: usize> State for [f64; N] {
     #[inline(always)]
@@ -69,7 +85,7 @@ impl<const N: usize> State for [f64; N] {
 
 /// The first `L` storage values of `y` and of each state in `states`, when
 /// every one of them has the length of `y` and fits in `L` values with zero
-/// padding (see [`State::padded`]); `None` otherwise. The equal lengths keep
+/// padding (see `Lanes::padded`); `None` otherwise. The equal lengths keep
 /// a longer state's values out of the result's padding.
 #[inline(always)]
 pub(crate) fn lanes_of<'a, S: State, const M: usize, const L: usize>(
@@ -94,8 +110,8 @@ pub(crate) fn lanes_of<'a, S: State, const M: usize, const L: usize>(
 /// constructors write zeros there, [`State::as_mut_slice`] and `IndexMut`
 /// reach only the first `len` values, [`State::assign_from`] copies the
 /// source's zeros over any longer contents, and the fixed-length arithmetic
-/// of the integrators (through [`State::padded_mut`]) computes the padding
-/// from padding only. [`State::padded`] relies on it, and so does the
+/// of the integrators (through the crate-private `Lanes::padded_mut`) computes the padding
+/// from padding only. The fixed-length views rely on it, and so does the
 /// derived `PartialEq`, which compares the whole storage.
 #[derive(Clone, Copy, PartialEq)]
 pub struct DynState {
@@ -139,6 +155,25 @@ impl DynState {
 impl Debug for DynState {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_list().entries(self.as_slice()).finish()
+    }
+}
+
+impl sealed::Lanes for DynState {
+    #[inline(always)]
+    fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
+        if self.len <= L {
+            self.values.first_chunk::<L>()
+        } else {
+            None
+        }
+    }
+    #[inline(always)]
+    fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
+        if self.len <= L {
+            self.values.first_chunk_mut::<L>()
+        } else {
+            None
+        }
     }
 }
 
@@ -188,22 +223,6 @@ impl State for DynState {
             all_finite(lanes)
         } else {
             self.as_slice().iter().all(|v| v.is_finite())
-        }
-    }
-    #[inline(always)]
-    fn padded<const L: usize>(&self) -> Option<&[f64; L]> {
-        if self.len <= L {
-            self.values.first_chunk::<L>()
-        } else {
-            None
-        }
-    }
-    #[inline(always)]
-    fn padded_mut<const L: usize>(&mut self) -> Option<&mut [f64; L]> {
-        if self.len <= L {
-            self.values.first_chunk_mut::<L>()
-        } else {
-            None
         }
     }
 }

@@ -34,7 +34,10 @@ struct EventEntry {
 }
 
 /// A particle of variable mass ready to integrate (build it with
-/// [`Particle::build`]).
+/// [`Particle::build`]), by [`simulate`](super::simulate), or by
+/// [`Solver::solve`](crate::integrate::Solver::solve) between its events
+/// after [`Model::prepare`] at the starting (t, y): the end of an
+/// exponential burn is a time event predicted from that state.
 #[derive(Debug, Clone)]
 pub struct ParticleSystem {
     config: Particle,
@@ -531,10 +534,22 @@ impl Model for ParticleSystem {
                 self.active[k] = false;
                 let mut leftover = 0.0;
                 if let Some(r) = self.config.streams[k].reservoir_kg {
-                    // The located event may sit a hair past the exact zero.
-                    let moved = &mut y[self.transferred + k];
-                    *moved = moved.min(r);
-                    leftover = r - *moved;
+                    let moved = y[self.transferred + k];
+                    if self.predicted_end_s[k].is_some() {
+                        // The closed-form time of the end: the reservoir is
+                        // empty there, and what the integrated transferred
+                        // mass leaves in it (or takes beyond it) is the
+                        // integration's error. Move it, keeping m +
+                        // transferred, which the Runge–Kutta step conserves
+                        // to round-off, so that m is the mass without the
+                        // reservoir.
+                        y[self.mass] += moved - r;
+                        y[self.transferred + k] = r;
+                    } else {
+                        // The located event may sit a hair past the exact zero.
+                        y[self.transferred + k] = moved.min(r);
+                        leftover = r - y[self.transferred + k];
+                    }
                 }
                 if !self.triggered[k].is_empty() && self.config.streams[k].kind == StreamKind::Expel
                 {
@@ -555,6 +570,12 @@ impl Model for ParticleSystem {
 
     fn note_fired(&mut self, index: usize) {
         self.fired[index] = true;
+    }
+
+    /// Predicts the end of an exponential burn from (t, y) (see
+    /// [`ParticleSystem::refresh`]).
+    fn prepare(&mut self, t: f64, y: &DynState) {
+        self.refresh(t, y);
     }
 
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {

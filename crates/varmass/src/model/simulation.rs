@@ -47,6 +47,12 @@ pub trait Model: OdeSystem<State = DynState> {
     /// Tells the model that event `index` has been reported (a recorded
     /// event is not applied, but must not be reported again as pending).
     fn note_fired(&mut self, _index: usize) {}
+    /// Readies the model for an integration that starts at (t, y): a model
+    /// whose events depend on the starting state (the predicted end of a
+    /// burn) sets them from it. The driver calls it before every phase;
+    /// whoever integrates a model with [`Solver::solve`] directly must call
+    /// it first.
+    fn prepare(&mut self, _t: f64, _y: &DynState) {}
     /// Names of the state components, in order.
     fn state_names(&self) -> Vec<String>;
 }
@@ -206,6 +212,7 @@ pub fn simulate<M: Model, O: Observer<DynState>>(
             return Ok(finish(hits, t, y, RunStop::PhaseLimit, stats, phases));
         }
         phases += 1;
+        model.prepare(t, &y);
         let outcome = solver.solve(model, t, y, t_end, &mut collect)?;
         stats += outcome.stats;
         let first_new = hits.len();

@@ -2,6 +2,7 @@
 //! `DynState`s against the arrays' code, bit for bit.
 
 use super::*;
+use crate::integrate::state::sealed::Lanes;
 use crate::integrate::state::{DynState, DYN_CAPACITY};
 
 /// A nonlinear system coupling every component to the next.
