@@ -5,11 +5,8 @@
 mod common;
 
 use std::fs;
-use std::panic;
 
-use common::{example, scratch, varmass_in};
-use varmass_cli::scenario;
-use varmass_cli::source::Source;
+use common::{assert_truncated_and_garbled_survive, example, scratch, survives, varmass_in};
 
 /// A valid scenario to break in one place at a time.
 const BASE: &str = r#"[scenario]
@@ -345,15 +342,6 @@ fn issue_4_a_solver_failure_exits_1_with_time_and_state() {
     assert!(ran.stderr.contains("more than 3 steps"), "{}", ran.stderr);
 }
 
-/// Loads `text` in-process; it must give a scenario or an error, never a panic.
-fn survives(text: &str) -> bool {
-    let source = Source::new("fuzz.toml", text.to_string());
-    panic::catch_unwind(|| {
-        let _ = scenario::load_source(&source).map(|_| ());
-    })
-    .is_ok()
-}
-
 #[test]
 fn issue_4_truncated_and_garbled_files_never_panic() {
     let mut texts: Vec<String> = Vec::new();
@@ -361,37 +349,9 @@ fn issue_4_truncated_and_garbled_files_never_panic() {
         texts.push(fs::read_to_string(example(name)).unwrap());
     }
     texts.push(BASE.to_string());
-    let mut tried = 0;
-    for text in &texts {
-        let boundaries: Vec<usize> = (0..=text.len())
-            .filter(|&i| text.is_char_boundary(i))
-            .collect();
-        for &end in &boundaries {
-            assert!(
-                survives(&text[..end]),
-                "truncated at {end}:\n{}",
-                &text[..end]
-            );
-            tried += 1;
-        }
-        // Deterministic garbling: replace one byte at a time with characters
-        // that matter to TOML and to formulas.
-        let bytes = text.as_bytes();
-        let mut state: u64 = 0x9e3779b97f4a7c15;
-        for _ in 0..400 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let at = (state % bytes.len() as u64) as usize;
-            let alphabet = b"[]{}=\",'\n#^()-*/.0e9xk ";
-            let replacement = alphabet[(state >> 32) as usize % alphabet.len()];
-            let mut garbled = bytes.to_vec();
-            garbled[at] = replacement;
-            let garbled = String::from_utf8_lossy(&garbled).into_owned();
-            assert!(survives(&garbled), "garbled:\n{garbled}");
-            tried += 1;
-        }
-    }
+    // Deterministic garbling: one byte at a time replaced by characters
+    // that matter to TOML and to formulas.
+    let tried = assert_truncated_and_garbled_survive(&texts, 0x9e3779b97f4a7c15);
     for garbage in ["", "\0\0\0", "[[[[[[[[[[", "a = [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]", "[scenario]\nkind = \"ode\"\n[ode]\nvariables = []\n", "\u{feff}[scenario]"] {
         assert!(survives(garbage), "{garbage:?}");
     }

@@ -9,7 +9,7 @@ mod common;
 
 use std::fs;
 
-use common::{example, relative, scratch, varmass, varmass_in};
+use common::{example, relative, run_example_out, scratch, varmass, varmass_in};
 use serde_json::Value;
 use varmass::analytic::{self, ExampleVariant};
 use varmass::integrate::DynState;
@@ -163,16 +163,7 @@ fn issue_4_drum_diagnostics_agree_with_the_library() {
 
 #[test]
 fn issue_4_drum_output_has_angle_and_rate_plots_and_energy_columns() {
-    let dir = scratch("drum-out");
-    let out = dir.join("out");
-    let path = example("drum-rope");
-    let ran = varmass(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let (_dir, out, ran) = run_example_out("drum-rope", "drum-out");
     assert!(ran.stdout.contains("unwound"), "{}", ran.stdout);
     let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header = csv.lines().next().unwrap();

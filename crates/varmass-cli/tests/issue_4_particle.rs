@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{example, relative, scratch, varmass};
+use common::{example, relative, run_example_out, varmass};
 use serde_json::Value;
 use varmass::analytic::{self, BurnLaw, ExampleVariant};
 
@@ -370,16 +370,7 @@ fn issue_4_examples_check_print_and_write_their_folders() {
         assert_eq!(checked.code, 0, "{name}: {}", checked.stderr);
         assert!(checked.stdout.contains(": ok: "), "{}", checked.stdout);
     }
-    let dir = scratch("particle-out");
-    let out = dir.join("ascent");
-    let path = example("ascent-3dof");
-    let ran = varmass(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let (_dir, out, _) = run_example_out("ascent-3dof", "particle-out");
     for file in ["trajectory.csv", "summary.json", "plot.svg", "plot.png"] {
         assert!(out.join(file).is_file(), "{file} missing");
     }

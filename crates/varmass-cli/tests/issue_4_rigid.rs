@@ -9,7 +9,7 @@ mod common;
 
 use std::fs;
 
-use common::{example, relative, scratch, varmass, varmass_in};
+use common::{example, relative, run_example_out, scratch, varmass, varmass_in};
 use serde_json::Value;
 use varmass::analytic::{self, AxisymmetricSpin, FixedAxisJet};
 use varmass::math::{Quat, UnitQuat, Vec3};
@@ -170,16 +170,7 @@ fn issue_4_rigid_exit_point_model_is_told_apart_from_the_chapter() {
 
 #[test]
 fn issue_4_rigid_body_spin_output_has_rates_masses_and_plots() {
-    let dir = scratch("rigid-out");
-    let out = dir.join("out");
-    let path = example("rigid-body-spin");
-    let ran = varmass(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let (_dir, out, _) = run_example_out("rigid-body-spin", "rigid-out");
     let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     for column in [

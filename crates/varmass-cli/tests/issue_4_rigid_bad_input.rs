@@ -6,11 +6,8 @@
 mod common;
 
 use std::fs;
-use std::panic;
 
-use common::{example, place, scratch, varmass_in};
-use varmass_cli::scenario;
-use varmass_cli::source::Source;
+use common::{assert_truncated_and_garbled_survive, example, place, scratch, varmass_in};
 
 /// A valid scenario to break in one place at a time: a disc on a fixed axis
 /// with a tank that a jet empties.
@@ -257,44 +254,12 @@ fn issue_4_rigid_names_must_work_in_formulas() {
     );
 }
 
-fn survives(text: &str) -> bool {
-    let source = Source::new("fuzz.toml", text.to_string());
-    panic::catch_unwind(|| {
-        let _ = scenario::load_source(&source).map(|_| ());
-    })
-    .is_ok()
-}
-
 #[test]
 fn issue_4_rigid_and_drum_truncated_and_garbled_files_never_panic() {
     let mut texts: Vec<String> = vec![BASE.to_string()];
     for name in ["rigid-body-spin", "drum-rope", "drum-rope-chapter"] {
         texts.push(fs::read_to_string(example(name)).unwrap());
     }
-    let mut tried = 0;
-    for text in &texts {
-        for end in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
-            assert!(
-                survives(&text[..end]),
-                "truncated at {end}:\n{}",
-                &text[..end]
-            );
-            tried += 1;
-        }
-        let bytes = text.as_bytes();
-        let mut state: u64 = 0x2545f4914f6cdd1d;
-        for _ in 0..400 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let at = (state % bytes.len() as u64) as usize;
-            let alphabet = b"[]{}=\",'\n#^()-*/.0e9xk ";
-            let mut garbled = bytes.to_vec();
-            garbled[at] = alphabet[(state >> 32) as usize % alphabet.len()];
-            let garbled = String::from_utf8_lossy(&garbled).into_owned();
-            assert!(survives(&garbled), "garbled:\n{garbled}");
-            tried += 1;
-        }
-    }
+    let tried = assert_truncated_and_garbled_survive(&texts, 0x2545f4914f6cdd1d);
     assert!(tried > 3000, "{tried}");
 }

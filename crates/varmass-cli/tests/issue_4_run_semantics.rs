@@ -99,6 +99,32 @@ fn issue_4_an_event_at_the_start_fires_once_and_one_outside_never() {
 }
 
 #[test]
+fn issue_5_an_exponential_burn_gets_no_propellant_left_note() {
+    // Coarse fixed RK4 steps leave the integrated burnt mass 12.6 g short
+    // of the 750 kg at the closed-form burnout time; that is integration
+    // error, not propellant left by a law that ended first (an exponential
+    // law has no end of its own), so no note (found in review).
+    let text = "[scenario]\nkind = \"rocket\"\n[rocket]\nt_end = 100.0\nstop_on = [\"burnout\"]\n[[rocket.stages]]\ndry_mass = 250.0\npropellant = 750.0\nexhaust_speed = 2000.0\nburn = { law = \"exponential\", alpha = 0.05 }\n[integrator]\nmethod = \"rk4\"\nstep = 5.0\n";
+    let (list, summary) = events("exponential-left", text);
+    assert_eq!(list.len(), 1);
+    assert_eq!(list[0].0, "burnout");
+    assert!(
+        relative(list[0].1, 4f64.ln() / 0.05) < 1e-14,
+        "{}",
+        list[0].1
+    );
+    let burnt = summary["events"][0]["state"]["transferred_stage1"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        750.0 - burnt > 1e-9 * 750.0,
+        "the case needs a shortfall: {burnt}"
+    );
+    let notes = summary["notes"].as_array().map(Vec::len).unwrap_or(0);
+    assert_eq!(notes, 0, "{}", summary["notes"]);
+}
+
+#[test]
 fn issue_4_propellant_left_at_burnout_is_noted() {
     // A thrust curve of 5 kN for 10 s at c = 1000 m/s burns 50 of 100 kg.
     let text = "[scenario]\nkind = \"rocket\"\n[rocket]\nt_end = 100.0\nstop_on = [\"burnout\"]\n[[rocket.stages]]\ndry_mass = 100.0\npropellant = 100.0\nexhaust_speed = 1000.0\nburn = { law = \"thrust\", times = [0.0, 10.0], thrust = [5000.0, 5000.0] }\n";

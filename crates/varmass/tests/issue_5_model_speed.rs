@@ -35,16 +35,7 @@ fn relative(a: f64, b: f64) -> f64 {
 #[test]
 fn issue_5_exponential_burnout_lands_on_the_closed_form_time() {
     // Scenario A: 1000 kg, 750 kg of propellant, alpha 0.05/s, w 2000 m/s, g 9.81.
-    let stage = Stage {
-        name: "engine".into(),
-        dry_mass_kg: 250.0,
-        propellant_mass_kg: 750.0,
-        exhaust: Exhaust::Speed {
-            exhaust_speed_m_s: 2000.0,
-        },
-        burn: Burn::Exponential { alpha_per_s: 0.05 },
-    };
-    let mut system = Rocket::vertical(vec![stage])
+    let mut system = Rocket::vertical(vec![exponential_stage(0.05)])
         .force(Force::UniformGravity { gravity_m_s2: 9.81 })
         .watch(Watch::apogee(true))
         .build()
@@ -191,9 +182,10 @@ fn issue_5_exponential_burn_beside_another_stream_stays_a_located_event() {
     );
 }
 
-/// Scenario A's single exponential stage with burn constant `alpha`.
-fn exponential_rocket(alpha: f64) -> ParticleSystem {
-    Rocket::vertical(vec![Stage {
+/// Scenario A's stage (250 kg dry, 750 kg of propellant, w 2000 m/s) with
+/// burn constant `alpha`.
+fn exponential_stage(alpha: f64) -> Stage {
+    Stage {
         name: "engine".into(),
         dry_mass_kg: 250.0,
         propellant_mass_kg: 750.0,
@@ -201,11 +193,16 @@ fn exponential_rocket(alpha: f64) -> ParticleSystem {
             exhaust_speed_m_s: 2000.0,
         },
         burn: Burn::Exponential { alpha_per_s: alpha },
-    }])
-    .force(Force::UniformGravity { gravity_m_s2: 9.81 })
-    .stop_on("burnout")
-    .build()
-    .unwrap()
+    }
+}
+
+/// Scenario A's rocket with burn constant `alpha`, stopping at burnout.
+fn exponential_rocket(alpha: f64) -> ParticleSystem {
+    Rocket::vertical(vec![exponential_stage(alpha)])
+        .force(Force::UniformGravity { gravity_m_s2: 9.81 })
+        .stop_on("burnout")
+        .build()
+        .unwrap()
 }
 
 #[test]

@@ -28,7 +28,7 @@
 use varmass::model::{DrumRope, DrumSystem, DrumVariant, Model};
 
 use crate::error::SolveFailure;
-use crate::formula::{Formula, Namespace, Role};
+use crate::formula::{Namespace, Role};
 use crate::kinds::model::ModelRunner;
 use crate::output::format_number;
 use crate::scenario::reader::{Node, Result, Table};
@@ -251,14 +251,7 @@ fn diagnostics(rope: &DrumRope) -> std::result::Result<Vec<Diagnostic>, String> 
     ];
     entries
         .into_iter()
-        .map(|(name, unit, text)| {
-            Formula::compile(&text, &namespace)
-                .map(|formula| Diagnostic {
-                    quantity: Quantity::new(name, unit),
-                    formula,
-                })
-                .map_err(|p| format!("internal formula of `{name}`: {}", p.message))
-        })
+        .map(|(name, unit, text)| Diagnostic::internal(name, unit, &text, &namespace))
         .collect()
 }
 

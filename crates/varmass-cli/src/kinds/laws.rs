@@ -106,6 +106,21 @@ pub fn vector_closure(
     }
 }
 
+/// A 1-D particle's vectors are numbers along the vertical: an array is
+/// refused, with the way to a body in space.
+fn refuse_array_in_one_dimension(node: &Node, unit: &str) -> Result<()> {
+    if matches!(node.value, toml::de::DeValue::Array(_)) {
+        return Err(node
+            .error(format!(
+                "`{}` is an array, but a 1-D particle's vectors are numbers along the vertical",
+                node.path
+            ))
+            .expected(vector_shape(Dimension::One, unit))
+            .help("for a body in space, set `dimension = 3`"));
+    }
+    Ok(())
+}
+
 /// What a vector is written as, for messages.
 fn vector_shape(dimension: Dimension, unit: &str) -> String {
     match dimension {
@@ -141,15 +156,7 @@ pub fn constant_vector(
 ) -> Result<Vec3> {
     match dimension {
         Dimension::One => {
-            if matches!(node.value, toml::de::DeValue::Array(_)) {
-                return Err(node
-                    .error(format!(
-                        "`{}` is an array, but a 1-D particle's vectors are numbers along the vertical",
-                        node.path
-                    ))
-                    .expected(vector_shape(dimension, unit))
-                    .help("for a body in space, set `dimension = 3`"));
-            }
+            refuse_array_in_one_dimension(node, unit)?;
             Ok(Vec3::new(0.0, 0.0, context.constant(node)?))
         }
         Dimension::Three => {
@@ -196,15 +203,7 @@ pub fn read_vector_spec(
 ) -> Result<VectorSpec> {
     let formulas: [Formula; 3] = match dimension {
         Dimension::One => {
-            if matches!(node.value, toml::de::DeValue::Array(_)) {
-                return Err(node
-                    .error(format!(
-                        "`{}` is an array, but a 1-D particle's vectors are numbers along the vertical",
-                        node.path
-                    ))
-                    .expected(vector_shape(dimension, unit))
-                    .help("for a body in space, set `dimension = 3`"));
-            }
+            refuse_array_in_one_dimension(node, unit)?;
             [
                 Formula::constant(0.0),
                 Formula::constant(0.0),

@@ -550,12 +550,7 @@ fn total_mass(
     for e in &config.elements {
         text.push_str(&format!(" + m_{}", e.name));
     }
-    let formula = Formula::compile(&text, &namespace)
-        .map_err(|p| format!("internal formula of `mass`: {}", p.message))?;
-    Ok(vec![Diagnostic {
-        quantity: Quantity::new("mass", "kg"),
-        formula,
-    }])
+    Ok(vec![Diagnostic::internal("mass", "kg", &text, &namespace)?])
 }
 
 impl Simulation for RigidBodySimulation {

@@ -127,6 +127,24 @@ pub struct Diagnostic {
     pub formula: Formula,
 }
 
+impl Diagnostic {
+    /// A kind's own diagnostic, from a formula the kind writes itself (not
+    /// the user): an error names it as internal.
+    pub fn internal(
+        name: &str,
+        unit: &str,
+        text: &str,
+        namespace: &Namespace,
+    ) -> std::result::Result<Self, String> {
+        Formula::compile(text, namespace)
+            .map(|formula| Diagnostic {
+                quantity: Quantity::new(name, unit),
+                formula,
+            })
+            .map_err(|p| format!("internal formula of `{name}` = {text}: {}", p.message))
+    }
+}
+
 /// Reads `[diagnostics]` (absent means none). `taken` are the names of the
 /// state variables and the model's own outputs.
 pub fn read_diagnostics(

@@ -133,3 +133,63 @@ pub fn position(stderr: &str) -> (usize, usize) {
     let column = parts.next().and_then(|p| p.trim().parse().ok());
     (line.unwrap_or(0), column.unwrap_or(0))
 }
+
+/// Loads `text` in-process; true when it gives a scenario or an error, false
+/// when it panics.
+pub fn survives(text: &str) -> bool {
+    let source = varmass_cli::source::Source::new("fuzz.toml", text.to_string());
+    std::panic::catch_unwind(|| {
+        let _ = varmass_cli::scenario::load_source(&source).map(|_| ());
+    })
+    .is_ok()
+}
+
+/// Asserts that every prefix of each text (cut at a character boundary),
+/// and 400 copies of it with one byte replaced by a character that matters
+/// to TOML and to formulas (chosen by a xorshift generator from `seed`),
+/// load without a panic. Returns the number of texts tried.
+pub fn assert_truncated_and_garbled_survive(texts: &[String], seed: u64) -> usize {
+    let mut tried = 0;
+    for text in texts {
+        for end in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            assert!(
+                survives(&text[..end]),
+                "truncated at {end}:\n{}",
+                &text[..end]
+            );
+            tried += 1;
+        }
+        let bytes = text.as_bytes();
+        let mut state = seed;
+        for _ in 0..400 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let at = (state % bytes.len() as u64) as usize;
+            let alphabet = b"[]{}=\",'\n#^()-*/.0e9xk ";
+            let mut garbled = bytes.to_vec();
+            garbled[at] = alphabet[(state >> 32) as usize % alphabet.len()];
+            let garbled = String::from_utf8_lossy(&garbled).into_owned();
+            assert!(survives(&garbled), "garbled:\n{garbled}");
+            tried += 1;
+        }
+    }
+    tried
+}
+
+/// Runs the bundled example `name` with `--out` into a scratch folder named
+/// after `tag`, and expects exit code 0. Returns the folder (keep it: it is
+/// removed when dropped), the output folder and the run.
+pub fn run_example_out(name: &str, tag: &str) -> (Scratch, PathBuf, Ran) {
+    let dir = scratch(tag);
+    let out = dir.join("out");
+    let path = example(name);
+    let ran = varmass(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    (dir, out, ran)
+}

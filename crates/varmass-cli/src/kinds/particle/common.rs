@@ -13,7 +13,7 @@ use varmass::model::{
 };
 
 use crate::error::{InputError, SolveFailure};
-use crate::formula::{Formula, Namespace, Role};
+use crate::formula::{Namespace, Role};
 use crate::kinds::laws;
 use crate::kinds::model::ModelRunner;
 use crate::kinds::refusal;
@@ -402,14 +402,7 @@ fn diagnostics(
     }
     entries
         .into_iter()
-        .map(|(name, unit, text)| {
-            Formula::compile(&text, &namespace)
-                .map(|formula| Diagnostic {
-                    quantity: Quantity::new(name, unit),
-                    formula,
-                })
-                .map_err(|p| format!("`{name}` = {text}: {}", p.message))
-        })
+        .map(|(name, unit, text)| Diagnostic::internal(name, unit, &text, &namespace))
         .collect()
 }
 
@@ -453,10 +446,13 @@ impl Simulation for ParticleSimulation {
         let mut notes = Vec::new();
         for event in summary.events.iter().filter(|e| e.name == "burnout") {
             for stream in streams {
-                let named = stream.empty_event_name.as_deref() == Some("burnout")
-                    || (stream.empty_event_name.is_none()
-                        && expelled == 1
-                        && stream.kind == StreamKind::Expel);
+                // Only a law with an end of its own can end first (an
+                // exponential burn's end is where its reservoir is empty).
+                let named = stream.rate.end_time_s().is_some()
+                    && (stream.empty_event_name.as_deref() == Some("burnout")
+                        || (stream.empty_event_name.is_none()
+                            && expelled == 1
+                            && stream.kind == StreamKind::Expel));
                 let moved = event
                     .state
                     .get(&format!("transferred_{}", stream.name))
