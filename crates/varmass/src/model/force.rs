@@ -192,6 +192,15 @@ impl Force {
         }
     }
 
+    /// The default name of a force of this kind: `gravity`, `drag` or `force`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::UniformGravity { .. } | Self::InverseSquareGravity { .. } => "gravity",
+            Self::Drag { .. } => "drag",
+            _ => "force",
+        }
+    }
+
     /// Potential energy of a conservative force, J (zero at z = 0); `None`
     /// for forces without a potential.
     pub fn potential_energy_j(&self, k: &Kinematics) -> Option<f64> {

@@ -15,6 +15,7 @@
 //! This module knows nothing of step sizes: it hands right-hand sides and
 //! event functions to [`crate::integrate`].
 
+mod augmented;
 mod chain;
 mod drum;
 mod error;
@@ -27,6 +28,10 @@ mod rocket;
 mod simulation;
 mod stream;
 
+pub use augmented::{
+    Action, ActionRecord, Augmented, Extremum, Function, Integral, ScalarFunction, ScenarioEvent,
+    Trigger as EventTrigger,
+};
 pub use chain::{ChainHeap, ChainVariant};
 pub use drum::{DrumRope, DrumSystem, DrumVariant};
 pub use error::ModelError;
@@ -36,7 +41,10 @@ pub use particle::{Condition, Dimension, EventFunction, Particle, Separation, Tr
 pub use particle_system::ParticleSystem;
 pub use rigid::{RigidBody, RigidBodySystem};
 pub use rocket::{Burn, Exhaust, Rocket, Stage, ThrustDirection, STANDARD_GRAVITY_M_S2};
-pub use simulation::{simulate, EventAction, EventHit, Model, RunOutcome, RunStop, MAX_PHASES};
+pub use simulation::{
+    simulate, simulate_observed, EventAction, EventHit, Model, ModelAction, ModelObserver,
+    QuantitySpec, RunOutcome, RunStop, MAX_PHASES,
+};
 pub use stream::{
     MassStream, RateFunction, RateLaw, StateQuantity, StreamKind, StreamVelocity, Table,
     VelocityFunction,

@@ -157,6 +157,14 @@ pub struct Particle {
     pub streams: Vec<MassStream>,
     /// External forces.
     pub forces: Vec<Force>,
+    /// Names of the forces, by index, for quantities (`force_<name>`) and
+    /// actions; a missing or empty name is the force's kind (`gravity`,
+    /// `drag`, `force`), numbered from the second of a kind on (`drag_2`).
+    pub force_names: Vec<String>,
+    /// Forces that start switched off (factor 0), by name: an event's
+    /// action turns them on ([`ModelAction::SetForceFactor`](super::ModelAction::SetForceFactor)),
+    /// a parachute say.
+    pub forces_off: Vec<String>,
     /// Discrete mass drops.
     pub separations: Vec<Separation>,
     /// Conditions to record or stop at.
@@ -200,6 +208,8 @@ impl Particle {
             watches: Vec::new(),
             stop_on: Vec::new(),
             track_impulse: false,
+            force_names: Vec::new(),
+            forces_off: Vec::new(),
         }
     }
 
@@ -219,6 +229,41 @@ impl Particle {
     pub fn force(mut self, force: Force) -> Self {
         self.forces.push(force);
         self
+    }
+
+    /// Adds a force under a name (for its quantity and for actions).
+    pub fn named_force(mut self, name: &str, force: Force) -> Self {
+        self.force_names.resize(self.forces.len(), String::new());
+        self.force_names.push(name.to_string());
+        self.forces.push(force);
+        self
+    }
+
+    /// Starts the force of that name switched off (an action turns it on).
+    pub fn force_off(mut self, name: &str) -> Self {
+        self.forces_off.push(name.to_string());
+        self
+    }
+
+    /// The forces' names: given ones, else by kind (`gravity`, `drag`,
+    /// `force`), numbered from the second of a name on.
+    pub fn force_labels(&self) -> Vec<String> {
+        let mut labels: Vec<String> = Vec::with_capacity(self.forces.len());
+        for (i, force) in self.forces.iter().enumerate() {
+            let given = self.force_names.get(i).filter(|n| !n.is_empty());
+            let base = match given {
+                Some(name) => name.clone(),
+                None => force.kind_name().to_string(),
+            };
+            let mut label = base.clone();
+            let mut k = 2;
+            while labels.contains(&label) {
+                label = format!("{base}_{k}");
+                k += 1;
+            }
+            labels.push(label);
+        }
+        labels
     }
 
     /// Adds a separation.
@@ -330,6 +375,33 @@ impl Particle {
         }
         for (f, force) in self.forces.iter().enumerate() {
             force.validate(&format!("forces[{f}]"))?;
+        }
+        if self.force_names.len() > self.forces.len() {
+            return Err(ModelError::Inconsistent {
+                parameter: "force_names".into(),
+                reason: format!(
+                    "{} names for {} forces",
+                    self.force_names.len(),
+                    self.forces.len()
+                ),
+            });
+        }
+        let labels = self.force_labels();
+        for (i, name) in self.force_names.iter().enumerate() {
+            if !name.is_empty() && labels[i] != *name {
+                return Err(ModelError::Inconsistent {
+                    parameter: format!("forces[{i}].name"),
+                    reason: format!("two forces are called {name:?}"),
+                });
+            }
+        }
+        for name in &self.forces_off {
+            if !labels.contains(name) {
+                return Err(ModelError::UnknownReference {
+                    parameter: "forces_off".into(),
+                    name: name.clone(),
+                });
+            }
         }
         let mut dropped = 0.0;
         let mut started = vec![false; self.streams.len()];

@@ -15,6 +15,8 @@ use super::stream::{RateLaw, StreamKind};
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
 use crate::math::Vec3;
 
+mod quantities;
+
 /// What one of the system's events stands for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Role {
@@ -68,6 +70,11 @@ pub struct ParticleSystem {
     /// The events' specifications, kept up to date by `refresh` (the
     /// integrator reads them at every step).
     specs: Vec<EventSpec>,
+    /// The forces' names ([`Particle::force_labels`]).
+    force_labels: Vec<String>,
+    /// The factor each force is multiplied by now (1 unless an action
+    /// changed it; 0 when off).
+    force_factor: Vec<f64>,
 }
 
 impl ParticleSystem {
@@ -160,7 +167,10 @@ impl ParticleSystem {
         }
         let fired = vec![false; events.len()];
         let specs = vec![EventSpec::time(f64::INFINITY, false); events.len()];
+        let force_labels = config.force_labels();
         let mut system = Self {
+            force_factor: vec![1.0; force_labels.len()],
+            force_labels,
             fired,
             predicted_end_s: vec![None; n],
             specs,
@@ -264,10 +274,17 @@ impl ParticleSystem {
     /// The sum of the external forces F, N.
     #[inline]
     pub fn external_force_n(&self, kin: &Kinematics) -> Vec3 {
-        self.config
-            .forces
-            .iter()
-            .fold(Vec3::zeros(), |acc, f| acc + f.force_n(kin))
+        (0..self.config.forces.len()).fold(Vec3::zeros(), |acc, i| acc + self.force_n(i, kin))
+    }
+
+    /// Force `i` as it acts now (times its factor), N.
+    #[inline]
+    pub fn force_n(&self, i: usize, kin: &Kinematics) -> Vec3 {
+        match self.force_factor[i] {
+            0.0 => Vec3::zeros(),
+            1.0 => self.config.forces[i].force_n(kin),
+            k => self.config.forces[i].force_n(kin) * k,
+        }
     }
 
     /// Momentum m v, kg m/s.
@@ -286,7 +303,11 @@ impl ParticleSystem {
         self.config
             .forces
             .iter()
-            .map(|f| f.potential_energy_j(kin))
+            .zip(&self.force_factor)
+            .map(|(f, k)| match k {
+                0.0 => Some(0.0),
+                _ => f.potential_energy_j(kin).map(|u| u * k),
+            })
             .sum()
     }
 
@@ -336,8 +357,12 @@ impl ParticleSystem {
     fn rhs_in<const D: usize>(&self, t: f64, y: &DynState, dydt: &mut DynState) {
         let kin = Self::kinematics_in::<D>(t, y);
         let mut force = Vec3::zeros();
-        for f in &self.config.forces {
-            force += f.force_n(&kin);
+        for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+            if factor == 1.0 {
+                force += f.force_n(&kin);
+            } else if factor != 0.0 {
+                force += f.force_n(&kin) * factor;
+            }
         }
         let track = self.impulse.is_some();
         // Σ momentum fluxes (8.14) + F, integrated when the impulse is tracked.
@@ -608,6 +633,13 @@ impl Model for ParticleSystem {
 
     fn reset(&mut self) {
         self.fired.fill(false);
+        for (label, factor) in self.force_labels.iter().zip(&mut self.force_factor) {
+            *factor = if self.config.forces_off.contains(label) {
+                0.0
+            } else {
+                1.0
+            };
+        }
         let t0 = self.config.start_time_s;
         for (k, s) in self.config.streams.iter().enumerate() {
             self.active[k] = s.starts_active;
@@ -615,6 +647,27 @@ impl Model for ParticleSystem {
         }
         let (t, y) = self.initial();
         self.refresh(t, &y);
+    }
+
+    fn quantities(&self) -> Vec<super::QuantitySpec> {
+        self.quantity_specs()
+    }
+
+    fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {
+        self.quantity_values(t, y, out);
+    }
+
+    fn check_action(&self, action: &super::ModelAction) -> Result<(), ModelError> {
+        self.check(action)
+    }
+
+    fn act(
+        &mut self,
+        action: &super::ModelAction,
+        t: f64,
+        y: &mut DynState,
+    ) -> Result<(), ModelError> {
+        self.carry_out(action, t, y)
     }
 
     fn state_names(&self) -> Vec<String> {

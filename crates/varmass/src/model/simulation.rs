@@ -7,6 +7,7 @@
 //! terminal events; after a transition the driver restarts it with a fresh
 //! initial step, since the right-hand side is discontinuous there.
 
+use super::error::ModelError;
 use crate::integrate::{
     DynState, EventRecord, Observer, OdeSystem, OutputMode, SolveError, Solver, State, Stats,
     StopReason,
@@ -55,6 +56,93 @@ pub trait Model: OdeSystem<State = DynState> {
     fn prepare(&mut self, _t: f64, _y: &DynState) {}
     /// Names of the state components, in order.
     fn state_names(&self) -> Vec<String>;
+    /// The quantities the model publishes (accelerations, thrusts, forces,
+    /// energies, ...), in the order [`evaluate_quantities`](Self::evaluate_quantities)
+    /// writes them. Fixed once the model is built.
+    fn quantities(&self) -> Vec<QuantitySpec> {
+        Vec::new()
+    }
+    /// Writes the published quantities at (t, y) into `out` (of the length
+    /// of [`quantities`](Self::quantities)), for the model as it is now
+    /// (its streams and forces switched as the events so far left them).
+    /// Not called by the step loop unless a scenario's function reads a
+    /// quantity.
+    fn evaluate_quantities(&mut self, _t: f64, _y: &DynState, _out: &mut [f64]) {}
+    /// Checks that the model can carry out `action` (the names it refers
+    /// to exist), so that a scenario is refused before it runs.
+    fn check_action(&self, action: &ModelAction) -> Result<(), ModelError> {
+        Err(ModelError::Inconsistent {
+            parameter: "actions".into(),
+            reason: format!("this model cannot {}", action.describe()),
+        })
+    }
+    /// Carries out `action` at time `t` on the model and, when it changes
+    /// the state (a dropped mass), on `y`. Called by [`Augmented`](super::Augmented)
+    /// at an event; the integration restarts afterwards.
+    fn act(&mut self, action: &ModelAction, t: f64, y: &mut DynState) -> Result<(), ModelError> {
+        let _ = (t, y);
+        self.check_action(action)
+    }
+}
+
+/// A quantity published by a model: its name (as formulas, CSV columns and
+/// the summary use it) and its SI unit.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct QuantitySpec {
+    /// Name.
+    pub name: String,
+    /// SI unit as text ("m/s2", "N"; empty when dimensionless).
+    pub unit: String,
+}
+
+impl QuantitySpec {
+    /// A quantity named `name` in `unit`.
+    pub fn new(name: impl Into<String>, unit: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            unit: unit.into(),
+        }
+    }
+}
+
+/// A change that an event makes to a model (theory (V.7)): the actions
+/// that belong to the model rather than to the state alone.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ModelAction {
+    /// Starts the stream of that name (its law's clock starts now).
+    StartStream(String),
+    /// Stops the stream of that name.
+    StopStream(String),
+    /// Multiplies the force of that name by `factor` from now on (0 turns
+    /// it off, 1 restores it; a parachute opening is a drag force turned
+    /// on, a reefed canopy a factor between).
+    SetForceFactor {
+        /// The force's name.
+        name: String,
+        /// The factor (finite, >= 0).
+        factor: f64,
+    },
+    /// Drops `mass_kg` with the body's velocity (a separation: the velocity
+    /// does not change, the momentum of the part leaves with it).
+    DropMass {
+        /// Mass dropped, kg.
+        mass_kg: f64,
+    },
+}
+
+impl ModelAction {
+    /// What it does, in words ("start the stream `sustainer`").
+    pub fn describe(&self) -> String {
+        match self {
+            Self::StartStream(name) => format!("start the stream `{name}`"),
+            Self::StopStream(name) => format!("stop the stream `{name}`"),
+            Self::SetForceFactor { name, factor } => {
+                format!("set the factor of the force `{name}` to {factor}")
+            }
+            Self::DropMass { mass_kg } => format!("drop {mass_kg} kg"),
+        }
+    }
 }
 
 /// An event of a run.
@@ -68,6 +156,10 @@ pub struct EventHit {
     pub t: f64,
     /// State at the event, before the event's change is applied.
     pub y: DynState,
+    /// The model's quantities there ([`Model::quantities`]), before the
+    /// change; empty unless the run was asked for them
+    /// ([`ModelObserver::wants_quantities`]).
+    pub quantities: Vec<f64>,
 }
 
 /// Why a run ended.
@@ -105,15 +197,70 @@ pub struct RunOutcome {
 /// Most phases in one run, against a model whose transitions never end.
 pub const MAX_PHASES: u32 = 10_000;
 
-/// Forwards samples and events to the caller's observer and keeps the events.
-struct Collect<'a, O> {
-    inner: &'a mut O,
-    events: Vec<(usize, f64, DynState)>,
-    /// The last sample delivered.
-    last_sample: Option<(f64, DynState)>,
+/// Receives a model's run as it is computed: samples with the model's
+/// quantities, and events as the integrator reports them.
+pub trait ModelObserver {
+    /// Which samples to deliver.
+    fn mode(&self) -> OutputMode {
+        OutputMode::EveryStep
+    }
+    /// The sample times for [`OutputMode::Grid`], s.
+    fn grid(&self) -> &[f64] {
+        &[]
+    }
+    /// Whether samples and events carry the model's quantities (computed
+    /// then, at a cost; not in the step loop).
+    fn wants_quantities(&self) -> bool {
+        false
+    }
+    /// One point of the trajectory, with the quantities when wanted (else
+    /// an empty slice).
+    fn sample(&mut self, t: f64, y: &DynState, quantities: &[f64]);
+    /// An event as the integrator reports it (the run's [`EventHit`]s come
+    /// back with the outcome, in time order).
+    fn event(&mut self, _record: &EventRecord<DynState>) {}
 }
 
-impl<O: Observer<DynState>> Observer<DynState> for Collect<'_, O> {
+/// An integrator [`Observer`] seen as a [`ModelObserver`] (no quantities).
+struct Plain<'a, O>(&'a mut O);
+
+impl<O: Observer<DynState>> ModelObserver for Plain<'_, O> {
+    fn mode(&self) -> OutputMode {
+        self.0.mode()
+    }
+    fn grid(&self) -> &[f64] {
+        self.0.grid()
+    }
+    fn sample(&mut self, t: f64, y: &DynState, _quantities: &[f64]) {
+        self.0.sample(t, y);
+    }
+    fn event(&mut self, record: &EventRecord<DynState>) {
+        self.0.event(record);
+    }
+}
+
+/// Forwards samples and events to the caller's observer and keeps the events.
+struct Collect<'a, O, M> {
+    inner: &'a mut O,
+    events: Vec<(usize, f64, DynState, Vec<f64>)>,
+    /// The last sample delivered.
+    last_sample: Option<(f64, DynState)>,
+    /// A copy of the model as it is in this phase, to evaluate its
+    /// quantities while the solver holds the model (the model changes only
+    /// between phases).
+    snapshot: Option<M>,
+    buffer: Vec<f64>,
+}
+
+impl<O: ModelObserver, M: Model> Collect<'_, O, M> {
+    fn quantities(&mut self, t: f64, y: &DynState) {
+        if let Some(model) = &mut self.snapshot {
+            model.evaluate_quantities(t, y, &mut self.buffer);
+        }
+    }
+}
+
+impl<O: ModelObserver, M: Model> Observer<DynState> for Collect<'_, O, M> {
     fn mode(&self) -> OutputMode {
         self.inner.mode()
     }
@@ -137,10 +284,13 @@ impl<O: Observer<DynState>> Observer<DynState> for Collect<'_, O> {
             }
         }
         self.last_sample = Some((t, *y));
-        self.inner.sample(t, y);
+        self.quantities(t, y);
+        self.inner.sample(t, y, &self.buffer);
     }
     fn event(&mut self, record: &EventRecord<DynState>) {
-        self.events.push((record.index, record.t, record.y));
+        self.quantities(record.t, &record.y);
+        self.events
+            .push((record.index, record.t, record.y, self.buffer.clone()));
         self.inner.event(record);
     }
 }
@@ -157,13 +307,50 @@ pub fn simulate<M: Model, O: Observer<DynState>>(
     t_end: f64,
     observer: &mut O,
 ) -> Result<RunOutcome, Box<SolveError<DynState>>> {
+    drive(model, solver, t_end, &mut Plain(observer), None)
+}
+
+/// Refreshes the observer's copy of the model at the start of a phase.
+type Snapshot<M> = fn(&mut Option<M>, &M);
+
+/// [`simulate`] reporting to a [`ModelObserver`]: when it
+/// [wants them](ModelObserver::wants_quantities), every sample and event
+/// carries the model's quantities, evaluated on a copy of the model taken at
+/// the start of each phase (a clone per phase, none in the step loop).
+pub fn simulate_observed<M: Model + Clone, O: ModelObserver>(
+    model: &mut M,
+    solver: &mut Solver<DynState>,
+    t_end: f64,
+    observer: &mut O,
+) -> Result<RunOutcome, Box<SolveError<DynState>>> {
+    let copy: Snapshot<M> = |slot, model| match slot {
+        Some(snapshot) => snapshot.clone_from(model),
+        None => *slot = Some(model.clone()),
+    };
+    let wants = observer.wants_quantities();
+    drive(model, solver, t_end, observer, wants.then_some(copy))
+}
+
+/// The phase driver of [`simulate`] and [`simulate_observed`]; with
+/// `snapshot`, samples and events carry the model's quantities.
+fn drive<M: Model, O: ModelObserver>(
+    model: &mut M,
+    solver: &mut Solver<DynState>,
+    t_end: f64,
+    observer: &mut O,
+    snapshot: Option<Snapshot<M>>,
+) -> Result<RunOutcome, Box<SolveError<DynState>>> {
     model.reset();
     let (mut t, mut y) = model.initial();
     let mut stats = Stats::default();
+    let wants = snapshot.is_some();
+    let count = if wants { model.quantities().len() } else { 0 };
     let mut collect = Collect {
         inner: observer,
         events: Vec::new(),
         last_sample: None,
+        snapshot: None,
+        buffer: vec![0.0; count],
     };
     let mut phases = 0;
     let mut hits = Vec::new();
@@ -187,11 +374,16 @@ pub fn simulate<M: Model, O: Observer<DynState>>(
                 y,
                 terminal: action != EventAction::Record,
             });
+            let mut quantities = vec![0.0; count];
+            if wants {
+                model.evaluate_quantities(t, &y, &mut quantities);
+            }
             hits.push(EventHit {
                 index,
                 name: model.event_name(index).to_string(),
                 t,
                 y,
+                quantities,
             });
             model.note_fired(index);
             if action != EventAction::Record {
@@ -213,16 +405,20 @@ pub fn simulate<M: Model, O: Observer<DynState>>(
         }
         phases += 1;
         model.prepare(t, &y);
+        if let Some(copy) = snapshot {
+            copy(&mut collect.snapshot, model);
+        }
         let outcome = solver.solve(model, t, y, t_end, &mut collect)?;
         stats += outcome.stats;
         let first_new = hits.len();
-        for (index, te, ye) in collect.events.drain(..) {
+        for (index, te, ye, quantities) in collect.events.drain(..) {
             model.note_fired(index);
             hits.push(EventHit {
                 index,
                 name: model.event_name(index).to_string(),
                 t: te,
                 y: ye,
+                quantities,
             });
         }
         t = outcome.t;

@@ -1,0 +1,325 @@
+//! [`Augmented`] as a system to integrate and a model to run: its
+//! right-hand side (the model's, then the integrands), its events (the
+//! model's, the scenario's, and one that stops the run when an action
+//! fails), and the actions at its events.
+
+use super::{ActionRecord, Augmented, Entry, Extremum, Resolved, Trigger};
+use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State};
+use crate::model::simulation::{EventAction, Model, QuantitySpec};
+use crate::model::ModelAction;
+
+/// The relative probe of the central difference that gives dQ/dt for an
+/// extremum event (theory (V.6)): Q is evaluated at (t ± h, y ± h f) with
+/// h = PROBE · max(|t|, 1e-3 s), which balances the truncation error
+/// (h² Q‴/6) against round-off (ε Q / h) for Q smooth on the scale of t.
+const PROBE: f64 = 1e-6;
+
+impl<M: Model> Augmented<M> {
+    fn terminal(&self, j: usize) -> bool {
+        let entry = &self.events[j];
+        entry.stops || !entry.actions.is_empty() || !self.followers[self.first() + j].is_empty()
+    }
+
+    fn spec_of(&self, j: usize) -> EventSpec {
+        let terminal = self.terminal(j);
+        match &self.events[j].trigger {
+            Trigger::Zero { crossing, .. } => EventSpec::state(*crossing, terminal),
+            Trigger::Time { time_s } => EventSpec::time(*time_s, terminal),
+            Trigger::After { .. } => EventSpec::time(self.armed_s[j], terminal),
+            Trigger::Extremum { extremum, .. } => EventSpec::state(
+                match extremum {
+                    Extremum::Maximum => Crossing::Falling,
+                    Extremum::Minimum => Crossing::Rising,
+                    Extremum::Either => Crossing::Either,
+                },
+                terminal,
+            ),
+        }
+    }
+
+    /// dQ/dt at (t, y) by a central difference along the solution's
+    /// tangent (theory (V.6)).
+    fn rate_of(&mut self, j: usize, t: f64, y: &DynState) -> f64 {
+        let Trigger::Extremum { function, .. } = &self.events[j].trigger else {
+            return 0.0;
+        };
+        let function = function.clone();
+        let reads = function.reads_quantities();
+        let mut f = *y;
+        self.rhs(t, y, &mut f);
+        let h = PROBE * t.abs().max(1e-3);
+        let mut probe = *y;
+        for (p, (a, b)) in probe
+            .as_mut_slice()
+            .iter_mut()
+            .zip(y.as_slice().iter().zip(f.as_slice()))
+        {
+            *p = a + h * b;
+        }
+        self.fill(t + h, &probe, reads);
+        let ahead = function.value(&self.values);
+        for (p, (a, b)) in probe
+            .as_mut_slice()
+            .iter_mut()
+            .zip(y.as_slice().iter().zip(f.as_slice()))
+        {
+            *p = a - h * b;
+        }
+        self.fill(t - h, &probe, reads);
+        let behind = function.value(&self.values);
+        (ahead - behind) / (2.0 * h)
+    }
+
+    /// Arms the scenario events that follow system event `index`.
+    fn arm_followers(&mut self, index: usize, t: f64) {
+        for k in 0..self.followers[index].len() {
+            let j = self.followers[index][k];
+            if let Trigger::After { delay_s, .. } = self.events[j].trigger {
+                self.armed_s[j] = t + delay_s;
+            }
+        }
+    }
+
+    /// Runs scenario event j's actions at (t, y).
+    fn run_actions(&mut self, j: usize, t: f64, y: &mut DynState) {
+        let Entry { name, actions, .. } = self.events[j].clone();
+        // Every `Set` sees the state at the event.
+        self.fill(t, y, true);
+        let at_event = self.values.clone();
+        for action in &actions {
+            match action {
+                Resolved::Set { index, value } => {
+                    let v = value.value(&at_event);
+                    let variable = self.state_names()[*index].clone();
+                    if !v.is_finite() {
+                        self.fail(t, format!("`{name}` would set {variable} to {v}"));
+                        return;
+                    }
+                    y[*index] = v;
+                    self.record(&name, t, format!("set {variable} = {v}"));
+                }
+                Resolved::Model(action) => {
+                    let mut sub = self.model_state(y);
+                    match self.model.act(action, t, &mut sub) {
+                        Ok(()) => {
+                            y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+                            self.record(&name, t, describe(action));
+                        }
+                        Err(e) => {
+                            self.fail(t, format!("`{name}` could not {}: {e}", describe(action)));
+                            return;
+                        }
+                    }
+                }
+                Resolved::Stop => self.record(&name, t, "stop the run".to_string()),
+            }
+        }
+    }
+
+    fn record(&mut self, event: &str, t: f64, action: String) {
+        self.log.push(ActionRecord {
+            event: event.to_string(),
+            t,
+            action,
+        });
+    }
+
+    fn fail(&mut self, t: f64, why: String) {
+        if self.failure.is_none() {
+            self.failure = Some((t, why));
+        }
+    }
+}
+
+fn describe(action: &ModelAction) -> String {
+    action.describe()
+}
+
+impl<M: Model> OdeSystem for Augmented<M> {
+    type State = DynState;
+
+    /// The model's right-hand side, then I' = f for each integral (V.5).
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
+        if self.integrals.is_empty() {
+            self.model.rhs(t, y, dydt);
+            return;
+        }
+        let sub = self.model_state(y);
+        let mut dsub = sub;
+        self.model.rhs(t, &sub, &mut dsub);
+        let n = self.n;
+        dydt.as_mut_slice()[..n].copy_from_slice(dsub.as_slice());
+        let reads = self.integrands_read_quantities;
+        self.fill(t, y, reads);
+        for i in 0..self.integrals.len() {
+            dydt[n + i] = self.integrals[i].integrand.value(&self.values);
+        }
+    }
+
+    fn event_count(&self) -> usize {
+        self.first() + self.events.len() + 1
+    }
+
+    fn event_spec(&self, index: usize) -> EventSpec {
+        if index < self.first() {
+            let mut spec = self.model.event_spec(index);
+            spec.terminal |= !self.followers[index].is_empty();
+            return spec;
+        }
+        match self.scenario(index) {
+            Some(j) => self.spec_of(j),
+            None => EventSpec::time(
+                self.failure.as_ref().map_or(f64::INFINITY, |f| f.0),
+                true,
+            ),
+        }
+    }
+
+    fn event_value(&mut self, index: usize, t: f64, y: &DynState) -> f64 {
+        if index < self.first() {
+            let sub = self.model_state(y);
+            return self.model.event_value(index, t, &sub);
+        }
+        let Some(j) = self.scenario(index) else {
+            return 1.0;
+        };
+        match &self.events[j].trigger {
+            Trigger::Zero { function, .. } => {
+                let function = function.clone();
+                self.fill(t, y, function.reads_quantities());
+                function.value(&self.values)
+            }
+            Trigger::Extremum { .. } => self.rate_of(j, t, y),
+            Trigger::Time { .. } | Trigger::After { .. } => 1.0,
+        }
+    }
+}
+
+impl<M: Model> Model for Augmented<M> {
+    fn initial(&self) -> (f64, DynState) {
+        let (t0, sub) = self.model.initial();
+        let mut values = sub.as_slice().to_vec();
+        values.extend(self.integrals.iter().map(|i| i.initial_value));
+        (t0, DynState::from_slice(&values).unwrap_or(sub))
+    }
+
+    fn event_name(&self, index: usize) -> &str {
+        if index < self.first() {
+            return self.model.event_name(index);
+        }
+        match self.scenario(index) {
+            Some(j) => &self.events[j].name,
+            None => "action_failed",
+        }
+    }
+
+    fn event_action(&self, index: usize) -> EventAction {
+        if index < self.first() {
+            let action = self.model.event_action(index);
+            if action == EventAction::Record && !self.followers[index].is_empty() {
+                return EventAction::Transition;
+            }
+            return action;
+        }
+        match self.scenario(index) {
+            Some(j) if self.events[j].stops => EventAction::Stop,
+            Some(j) if self.terminal(j) => EventAction::Transition,
+            Some(_) => EventAction::Record,
+            None => EventAction::Stop,
+        }
+    }
+
+    fn apply(&mut self, index: usize, t: f64, y: &mut DynState) {
+        if index < self.first() {
+            if self.model.event_action(index) != EventAction::Record {
+                let mut sub = self.model_state(y);
+                self.model.apply(index, t, &mut sub);
+                y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+            }
+            self.arm_followers(index, t);
+            return;
+        }
+        if let Some(j) = self.scenario(index) {
+            self.run_actions(j, t, y);
+            self.arm_followers(index, t);
+        }
+    }
+
+    fn reset(&mut self) {
+        self.model.reset();
+        self.fired.fill(false);
+        self.armed_s.fill(f64::INFINITY);
+        self.log.clear();
+        self.failure = None;
+    }
+
+    fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
+        if self.failure.is_some() {
+            return Some(self.failure_index());
+        }
+        let sub = self.model_state(y);
+        if let Some(i) = self.model.pending(t, &sub) {
+            return Some(i);
+        }
+        let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
+        (0..self.events.len())
+            .find(|&j| match &self.events[j].trigger {
+                Trigger::Time { time_s } => {
+                    !self.fired[j] && at(*time_s) && *time_s >= self.start_time_s
+                }
+                Trigger::After { .. } => at(self.armed_s[j]),
+                _ => false,
+            })
+            .map(|j| self.first() + j)
+    }
+
+    fn note_fired(&mut self, index: usize) {
+        if index < self.first() {
+            self.model.note_fired(index);
+            return;
+        }
+        if let Some(j) = self.scenario(index) {
+            self.fired[j] = true;
+            if matches!(self.events[j].trigger, Trigger::After { .. }) {
+                self.armed_s[j] = f64::INFINITY;
+            }
+        }
+    }
+
+    fn prepare(&mut self, t: f64, y: &DynState) {
+        let sub = self.model_state(y);
+        self.model.prepare(t, &sub);
+    }
+
+    fn state_names(&self) -> Vec<String> {
+        let mut names = self.model.state_names();
+        names.extend(self.integrals.iter().map(|i| i.name.clone()));
+        names
+    }
+
+    fn quantities(&self) -> Vec<QuantitySpec> {
+        self.quantity_names.clone()
+    }
+
+    fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {
+        let sub = self.model_state(y);
+        self.model.evaluate_quantities(t, &sub, out);
+    }
+
+    fn check_action(&self, action: &ModelAction) -> Result<(), crate::model::ModelError> {
+        self.model.check_action(action)
+    }
+
+    fn act(
+        &mut self,
+        action: &ModelAction,
+        t: f64,
+        y: &mut DynState,
+    ) -> Result<(), crate::model::ModelError> {
+        let mut sub = self.model_state(y);
+        self.model.act(action, t, &mut sub)?;
+        y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+        Ok(())
+    }
+}
