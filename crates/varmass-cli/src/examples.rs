@@ -38,6 +38,7 @@ pub const EXAMPLES: &[Example] = &[
     example!("tsiolkovsky-vertical"),
     example!("ascent-3dof"),
     example!("two-stage"),
+    example!("model-rocket-parachute"),
     example!("absorb-and-expel"),
     example!("chain-heap"),
     example!("chain-heap-chapter"),

@@ -19,9 +19,22 @@ use crate::simulation::{Quantity, RunEnd, RunObserver, Scope};
 /// kind's default choice, the first ones are drawn).
 pub const MAX_PANELS: usize = 8;
 
+/// The model quantities the text summary shows (the others are in the JSON
+/// and the CSV).
+const TEXT_QUANTITIES: &[&str] = &[
+    "momentum",
+    "speed",
+    "kinetic_energy",
+    "potential_energy",
+    "mechanical_energy",
+];
+
 /// Records a run.
 pub struct Recorder {
     variables: Vec<Quantity>,
+    /// The model's quantities, after the variables in every row.
+    quantities: Vec<Quantity>,
+    quantity_values: Vec<f64>,
     diagnostics: Vec<Diagnostic>,
     diagnostic_quantities: Vec<Quantity>,
     scope: Scope,
@@ -42,10 +55,11 @@ impl Recorder {
     /// there (and keeps samples for plots).
     pub fn new(scenario: &Scenario, folder: Option<&Path>, progress: Progress) -> Result<Self> {
         let variables = scenario.simulation.variables().to_vec();
-        let diagnostic_quantities: Vec<Quantity> = scenario
-            .diagnostics
+        let quantities = scenario.simulation.quantities();
+        let diagnostic_quantities: Vec<Quantity> = quantities
             .iter()
-            .map(|d| d.quantity.clone())
+            .cloned()
+            .chain(scenario.diagnostics.iter().map(|d| d.quantity.clone()))
             .collect();
         let columns: Vec<Quantity> = variables
             .iter()
@@ -90,6 +104,8 @@ impl Recorder {
             None => (None, None),
         };
         Ok(Self {
+            quantity_values: vec![0.0; quantities.len()],
+            quantities,
             row: vec![0.0; columns.len()],
             diagnostic_values: vec![0.0; diagnostic_quantities.len()],
             variables,
@@ -104,20 +120,32 @@ impl Recorder {
         })
     }
 
-    /// Evaluates the diagnostics at (t, state) into `diagnostic_values`.
-    fn diagnose(&mut self, t: f64, state: &[f64]) {
+    /// Evaluates the diagnostics at (t, state) with the model's
+    /// `quantities` there into `diagnostic_values` (the quantities first).
+    fn diagnose(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
+        let q = self.quantities.len();
+        if quantities.len() == q {
+            self.quantity_values.copy_from_slice(quantities);
+        } else {
+            self.quantity_values.fill(f64::NAN);
+        }
+        self.diagnostic_values[..q].copy_from_slice(&self.quantity_values);
         if self.diagnostics.is_empty() {
             return;
         }
         self.scope.set(t, state);
-        for (value, d) in self.diagnostic_values.iter_mut().zip(&self.diagnostics) {
+        self.scope.derived_mut(q).copy_from_slice(&self.quantity_values);
+        for (value, d) in self.diagnostic_values[q..]
+            .iter_mut()
+            .zip(&self.diagnostics)
+        {
             *value = d.formula.eval(self.scope.values());
         }
     }
 
     /// Builds the summary of the run that ended with `end`.
     pub fn summary(&mut self, scenario: &Scenario, end: &RunEnd) -> Summary {
-        self.diagnose(end.t, &end.state);
+        self.diagnose(end.t, &end.state, &end.quantities);
         let all: Vec<Quantity> = self
             .variables
             .iter()
@@ -137,6 +165,21 @@ impl Recorder {
             },
             stats: end.stats.into(),
             notes: Vec::new(),
+            actions: end
+                .actions
+                .iter()
+                .map(|a| summary::ActionEntry {
+                    event: a.event.clone(),
+                    t: a.t,
+                    action: a.action.clone(),
+                })
+                .collect(),
+            text_hidden: self
+                .quantities
+                .iter()
+                .map(|q| q.name.clone())
+                .filter(|n| !TEXT_QUANTITIES.contains(&n.as_str()))
+                .collect(),
         };
         summary.notes = scenario.simulation.notes(&summary);
         summary
@@ -188,7 +231,7 @@ impl Recorder {
     /// (on a grid, say) did not reach it.
     pub fn end_trajectory(&mut self, end: &RunEnd) {
         if self.last_t != Some(end.t) && (self.csv.is_some() || self.plot.is_some()) {
-            self.sample(end.t, &end.state);
+            self.sample(end.t, &end.state, &end.quantities);
         }
     }
 
@@ -207,13 +250,13 @@ impl RunObserver for Recorder {
         true
     }
 
-    fn sample(&mut self, t: f64, state: &[f64]) {
+    fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.progress.update(t);
         if self.csv.is_none() && self.plot.is_none() {
             return;
         }
         self.last_t = Some(t);
-        self.diagnose(t, state);
+        self.diagnose(t, state, quantities);
         let n = state.len().min(self.variables.len());
         self.row[..n].copy_from_slice(&state[..n]);
         let offset = self.variables.len();
@@ -230,8 +273,8 @@ impl RunObserver for Recorder {
         }
     }
 
-    fn event(&mut self, name: &str, t: f64, state: &[f64]) {
-        self.diagnose(t, state);
+    fn event(&mut self, name: &str, t: f64, state: &[f64], quantities: &[f64]) {
+        self.diagnose(t, state, quantities);
         self.events.push(EventEntry {
             name: name.to_string(),
             t,

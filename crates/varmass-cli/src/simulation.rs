@@ -14,6 +14,8 @@
 //! formulas when they are parsed.)
 
 use varmass::integrate::{Crossing, EventSpec, Options, Stats};
+pub use varmass::model::ActionRecord;
+use varmass::model::{Extremum, ModelAction};
 
 use crate::error::SolveFailure;
 use crate::formula::Formula;
@@ -53,10 +55,12 @@ pub trait RunObserver {
     /// Whether [`sample`](Self::sample) is wanted; when false the model
     /// solves with events only (the fastest path, used by `bench`).
     fn wants_samples(&self) -> bool;
-    /// One point of the trajectory.
-    fn sample(&mut self, t: f64, state: &[f64]);
-    /// One event, named as the scenario or the model names it.
-    fn event(&mut self, name: &str, t: f64, state: &[f64]);
+    /// One point of the trajectory, with the model's quantities
+    /// ([`Simulation::quantities`]; empty when the kind has none).
+    fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]);
+    /// One event, named as the scenario or the model names it, with the
+    /// state and the quantities there.
+    fn event(&mut self, name: &str, t: f64, state: &[f64], quantities: &[f64]);
 }
 
 /// An observer that wants nothing.
@@ -67,8 +71,8 @@ impl RunObserver for NoObserver {
     fn wants_samples(&self) -> bool {
         false
     }
-    fn sample(&mut self, _t: f64, _state: &[f64]) {}
-    fn event(&mut self, _name: &str, _t: f64, _state: &[f64]) {}
+    fn sample(&mut self, _t: f64, _state: &[f64], _quantities: &[f64]) {}
+    fn event(&mut self, _name: &str, _t: f64, _state: &[f64], _quantities: &[f64]) {}
 }
 
 /// How a run ended.
@@ -82,6 +86,10 @@ pub struct RunEnd {
     pub stop: String,
     /// Solver counters over the whole run (all phases).
     pub stats: Stats,
+    /// The model's quantities at the end (empty when it has none).
+    pub quantities: Vec<f64>,
+    /// The actions that events ran, in order.
+    pub actions: Vec<ActionRecord>,
 }
 
 /// A scenario's model, ready to run (again and again: `bench` runs it many
@@ -108,6 +116,37 @@ pub trait Simulation {
     /// scenario's `[[events]]` may not reuse them.
     fn event_names(&self) -> Vec<String> {
         Vec::new()
+    }
+    /// The quantities the model publishes (after the state in every
+    /// formula's namespace, and in the outputs).
+    fn quantities(&self) -> Vec<Quantity> {
+        Vec::new()
+    }
+    /// Checks that the model can carry out `action` (a stream or force of
+    /// that name exists), with the reason when not.
+    fn check_action(&self, action: &ModelAction) -> Result<(), String> {
+        Err(format!(
+            "the {} kind cannot {}",
+            self.kind(),
+            action.describe()
+        ))
+    }
+    /// Adds the scenario's integrals and events (with their actions) to the
+    /// model, for kinds built on a library model: the integrals join the
+    /// variables. A kind that cannot says why.
+    fn augment(&mut self, additions: Additions) -> Result<(), String> {
+        if additions.integrals.is_empty() && additions.events.iter().all(UserEvent::is_plain) {
+            return Ok(());
+        }
+        Err(format!(
+            "integrals, event actions and `extremum`/`after` events need a model kind, not {}",
+            self.kind()
+        ))
+    }
+    /// Whether the scenario's `[[events]]` go to [`augment`](Self::augment)
+    /// (true) or to [`run`](Self::run) as [`UserEvents`].
+    fn takes_events(&self) -> bool {
+        false
     }
     /// Remarks on a finished run for its reader (the summary's `notes`).
     fn notes(&self, _summary: &crate::output::summary::Summary) -> Vec<String> {
@@ -162,6 +201,42 @@ impl Scope {
     }
 }
 
+/// An integral of the scenario (`[integrals]`).
+#[derive(Debug, Clone)]
+pub struct IntegralSpec {
+    /// Its name and unit.
+    pub quantity: Quantity,
+    /// The integrand.
+    pub integrand: Formula,
+    /// Its value at the start.
+    pub initial_value: f64,
+}
+
+/// What the scenario adds to a model: integrals and events with actions.
+#[derive(Debug, Clone, Default)]
+pub struct Additions {
+    /// `[integrals]`, in file order.
+    pub integrals: Vec<IntegralSpec>,
+    /// `[[events]]`, in file order.
+    pub events: Vec<UserEvent>,
+}
+
+/// One action of an event.
+#[derive(Debug, Clone)]
+pub enum ActionSpec {
+    /// Sets a state variable (or an integral) to a formula's value at the event.
+    Set {
+        /// The variable.
+        variable: String,
+        /// The value.
+        value: Formula,
+    },
+    /// Acts on the model.
+    Model(ModelAction),
+    /// Ends the run.
+    Stop,
+}
+
 /// What makes a user event happen.
 #[derive(Debug, Clone)]
 pub enum Trigger {
@@ -174,6 +249,21 @@ pub enum Trigger {
     },
     /// A fixed time, s.
     At(f64),
+    /// An extremum of a formula's value (V.6).
+    Extremum {
+        /// The quantity (boxed: it is much larger than a time).
+        formula: Box<Formula>,
+        /// Which extremum.
+        extremum: Extremum,
+    },
+    /// A delay after each firing of another event (the model's or the
+    /// scenario's).
+    After {
+        /// The event followed.
+        event: String,
+        /// The delay, s.
+        delay_s: f64,
+    },
 }
 
 /// One `[[events]]` entry of a scenario.
@@ -185,6 +275,15 @@ pub struct UserEvent {
     pub trigger: Trigger,
     /// Whether it ends the run.
     pub terminal: bool,
+    /// What it does (besides ending the run when terminal), in order.
+    pub actions: Vec<ActionSpec>,
+}
+
+impl UserEvent {
+    /// An event that only records (or stops): a zero or a time, no actions.
+    pub fn is_plain(&self) -> bool {
+        self.actions.is_empty() && matches!(self.trigger, Trigger::Zero { .. } | Trigger::At(_))
+    }
 }
 
 /// The scenario's own events, for a model to add to its systems.
@@ -220,7 +319,7 @@ impl UserEvents {
                 terminal,
                 ..
             }) => EventSpec::time(*time_s, *terminal),
-            None => EventSpec::state(Crossing::Either, false),
+            _ => EventSpec::state(Crossing::Either, false),
         }
     }
 

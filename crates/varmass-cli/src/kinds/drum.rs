@@ -74,7 +74,7 @@ pub struct DrumSimulation {
 impl std::fmt::Debug for DrumSimulation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("DrumSimulation")
-            .field("config", self.runner.model.config())
+            .field("config", self.runner.inner().config())
             .field("t_end", &self.t_end)
             .finish_non_exhaustive()
     }
@@ -83,7 +83,7 @@ impl std::fmt::Debug for DrumSimulation {
 impl DrumSimulation {
     /// The library's system.
     pub fn system(&self) -> &DrumSystem {
-        &self.runner.model
+        self.runner.inner()
     }
 }
 
@@ -274,6 +274,22 @@ impl Simulation for DrumSimulation {
 
     fn diagnostics(&self) -> Vec<Diagnostic> {
         self.diagnostics.clone()
+    }
+
+    fn quantities(&self) -> Vec<Quantity> {
+        self.runner.quantities()
+    }
+
+    fn check_action(&self, action: &varmass::model::ModelAction) -> std::result::Result<(), String> {
+        self.runner.check_action(action)
+    }
+
+    fn augment(&mut self, additions: crate::simulation::Additions) -> std::result::Result<(), String> {
+        self.runner.augment_variables(additions, &mut self.variables)
+    }
+
+    fn takes_events(&self) -> bool {
+        true
     }
 
     fn event_names(&self) -> Vec<String> {

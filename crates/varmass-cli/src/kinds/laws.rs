@@ -31,7 +31,7 @@
 //! - [`unit_vector`]: a direction, normalized.
 //! - [`name_list_item`], [`name_list`]: names checked against choices.
 
-mod forces;
+pub mod forces;
 mod rate;
 
 pub use forces::{

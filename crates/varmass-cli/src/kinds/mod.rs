@@ -162,14 +162,14 @@ impl<'n, S: State, F: Fn(usize) -> &'n str> Observer<S> for ForwardingObserver<'
         &self.grid
     }
     fn sample(&mut self, t: f64, y: &S) {
-        self.inner.sample(t, y.as_slice());
+        self.inner.sample(t, y.as_slice(), &[]);
     }
     fn event(&mut self, record: &EventRecord<S>) {
         if !self.forward_events {
             return;
         }
         let name = (self.name_of)(record.index);
-        self.inner.event(name, record.t, record.y.as_slice());
+        self.inner.event(name, record.t, record.y.as_slice(), &[]);
     }
 }
 

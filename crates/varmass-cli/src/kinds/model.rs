@@ -12,12 +12,21 @@
 //! reports (measured: 7 allocations per run of scenario A, against 26 with
 //! a copied model and a new solver each time; `issue_4_particle_allocation`).
 
-use varmass::integrate::{DynState, EventSpec, OdeSystem, Solver, State};
-use varmass::model::{simulate, EventAction, Model, RunStop};
+use std::sync::Arc;
+
+use varmass::integrate::{DynState, EventSpec, OdeSystem, OutputMode, Solver, State};
+use varmass::model::{
+    simulate, simulate_observed, Action, Augmented, EventAction, EventTrigger, Function, Integral,
+    Model, ModelError, ModelObserver, QuantitySpec, RunOutcome, RunStop, ScalarFunction,
+    ScenarioEvent,
+};
 
 use crate::error::SolveFailure;
-use crate::kinds::{solve_failure, ForwardingObserver};
-use crate::simulation::{Quantity, RunEnd, RunObserver, RunSettings, Scope, UserEvents};
+use crate::formula::Formula;
+use crate::kinds::{grid, solve_failure, ForwardingObserver};
+use crate::simulation::{
+    ActionSpec, Additions, Quantity, RunEnd, RunObserver, RunSettings, Scope, Trigger, UserEvents,
+};
 
 /// A model with the scenario's events after its own. A user event is
 /// recorded, or ends the run when terminal; it does not change the model.
@@ -137,6 +146,12 @@ impl<M: Model> Model for WithUserEvents<'_, M> {
     fn state_names(&self) -> Vec<String> {
         self.model.state_names()
     }
+    fn quantities(&self) -> Vec<QuantitySpec> {
+        self.model.quantities()
+    }
+    fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {
+        self.model.evaluate_quantities(t, y, out);
+    }
 }
 
 /// A model borrowed for one run, so that a [`WithUserEvents`] can wrap a
@@ -193,22 +208,53 @@ impl<M: Model> Model for Borrowed<'_, M> {
     fn state_names(&self) -> Vec<String> {
         self.0.state_names()
     }
+    fn quantities(&self) -> Vec<QuantitySpec> {
+        self.0.quantities()
+    }
+    fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {
+        self.0.evaluate_quantities(t, y, out);
+    }
 }
 
 /// A model kept from run to run with its solver and its events' scope:
 /// repeated runs (`varmass bench`) build neither again, so that a run
-/// allocates only for what it reports (its events and its end).
+/// allocates only for what it reports (its events and its end). The model
+/// carries the scenario's integrals and events ([`Augmented`]).
 pub struct ModelRunner<M> {
-    /// The model.
-    pub model: M,
+    /// The model, with the scenario's additions.
+    pub model: Augmented<M>,
     solver: Option<Solver<DynState>>,
     scope: Option<Scope>,
     fired: Vec<bool>,
 }
 
-impl<M: Model> ModelRunner<M> {
+/// A formula as the library's [`ScalarFunction`], over the values layout of
+/// [`Augmented::value_names`] (which the scenario's namespace follows).
+struct FormulaFunction {
+    formula: Formula,
+    /// Index of the first quantity in the values.
+    first_quantity: usize,
+}
+
+impl ScalarFunction for FormulaFunction {
+    #[inline]
+    fn value(&self, values: &[f64]) -> f64 {
+        self.formula.eval(values)
+    }
+    fn reads_quantities(&self) -> bool {
+        self.formula.slots().iter().any(|&s| s >= self.first_quantity)
+    }
+}
+
+impl<M: Model + Clone> ModelRunner<M> {
     /// A runner of `model`.
     pub fn new(model: M) -> Self {
+        let model = match Augmented::new(model.clone(), Vec::new(), Vec::new()) {
+            Ok(model) => model,
+            // Cannot fail without additions; keep the model unaugmented
+            // rather than panic.
+            Err(_) => unreachable_augment(model),
+        };
         Self {
             model,
             solver: None,
@@ -217,11 +263,17 @@ impl<M: Model> ModelRunner<M> {
         }
     }
 
+    /// The library model inside.
+    pub fn inner(&self) -> &M {
+        self.model.model()
+    }
+
     /// The names of the model's events, each once, in the model's order.
     pub fn event_names(&self) -> Vec<String> {
+        let model = self.model.model();
         let mut names: Vec<String> = Vec::new();
-        for index in 0..self.model.event_count() {
-            let name = self.model.event_name(index);
+        for index in 0..model.event_count() {
+            let name = model.event_name(index);
             if !names.iter().any(|n| n == name) {
                 names.push(name.to_string());
             }
@@ -229,8 +281,110 @@ impl<M: Model> ModelRunner<M> {
         names
     }
 
+    /// The model's quantities.
+    pub fn quantities(&self) -> Vec<Quantity> {
+        self.model
+            .quantities()
+            .into_iter()
+            .map(|q| Quantity::new(q.name, q.unit))
+            .collect()
+    }
+
+    /// [`augment`](Self::augment) for a kind's [`Simulation::augment`](crate::simulation::Simulation::augment):
+    /// the integrals join `variables`.
+    pub fn augment_variables(
+        &mut self,
+        additions: Additions,
+        variables: &mut Vec<Quantity>,
+    ) -> Result<(), String> {
+        let added: Vec<Quantity> = additions
+            .integrals
+            .iter()
+            .map(|i| i.quantity.clone())
+            .collect();
+        self.augment(additions).map_err(|e| e.to_string())?;
+        variables.extend(added);
+        Ok(())
+    }
+
+    /// Whether the model can carry out `action`.
+    pub fn check_action(&self, action: &varmass::model::ModelAction) -> Result<(), String> {
+        self.model
+            .model()
+            .check_action(action)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Adds the scenario's integrals and events to the model.
+    pub fn augment(&mut self, additions: Additions) -> Result<(), ModelError> {
+        let model = self.model.model().clone();
+        let first_quantity = 1 + model.state_names().len() + additions.integrals.len();
+        let function = |formula: &Formula| -> Function {
+            Arc::new(FormulaFunction {
+                formula: formula.clone(),
+                first_quantity,
+            })
+        };
+        let integrals = additions
+            .integrals
+            .iter()
+            .map(|i| Integral {
+                name: i.quantity.name.clone(),
+                unit: i.quantity.unit.clone(),
+                integrand: function(&i.integrand),
+                initial_value: i.initial_value,
+            })
+            .collect();
+        let events = additions
+            .events
+            .iter()
+            .map(|e| {
+                let trigger = match &e.trigger {
+                    Trigger::Zero { formula, crossing } => EventTrigger::Zero {
+                        function: function(formula),
+                        crossing: *crossing,
+                    },
+                    Trigger::At(time_s) => EventTrigger::Time { time_s: *time_s },
+                    Trigger::Extremum { formula, extremum } => EventTrigger::Extremum {
+                        function: function(formula),
+                        extremum: *extremum,
+                    },
+                    Trigger::After { event, delay_s } => EventTrigger::After {
+                        event: event.clone(),
+                        delay_s: *delay_s,
+                    },
+                };
+                let mut actions: Vec<Action> = e
+                    .actions
+                    .iter()
+                    .map(|a| match a {
+                        ActionSpec::Set { variable, value } => Action::Set {
+                            variable: variable.clone(),
+                            value: function(value),
+                        },
+                        ActionSpec::Model(action) => Action::Model(action.clone()),
+                        ActionSpec::Stop => Action::Stop,
+                    })
+                    .collect();
+                if e.terminal && !actions.iter().any(|a| matches!(a, Action::Stop)) {
+                    actions.push(Action::Stop);
+                }
+                ScenarioEvent {
+                    name: e.name.clone(),
+                    trigger,
+                    actions,
+                }
+            })
+            .collect();
+        self.model = Augmented::new(model, integrals, events)?;
+        self.solver = None;
+        Ok(())
+    }
+
     /// Runs the model as [`run_model`] does, with the scenario's `events`,
     /// reusing the solver (when the settings are the same) and the scope.
+    /// The events given here (a library user's) are appended to the
+    /// model's; the scenario's own are in the model already.
     pub fn run(
         &mut self,
         t_end: f64,
@@ -256,6 +410,9 @@ impl<M: Model> ModelRunner<M> {
                 )
             }
         };
+        if events.is_empty() {
+            return run_augmented(&mut self.model, solver, t_end, variables, settings, observer);
+        }
         let scope = match self.scope.take() {
             Some(scope) if scope.values().len() == events.scope.values().len() => scope,
             _ => events.scope.clone(),
@@ -273,6 +430,105 @@ impl<M: Model> ModelRunner<M> {
         self.scope = Some(system.scope);
         self.fired = system.fired;
         end
+    }
+}
+
+/// Never reached: [`Augmented::new`] without additions fails only for a
+/// state longer than the capacity, which the model's own build refuses.
+fn unreachable_augment<M: Model + Clone>(model: M) -> Augmented<M> {
+    let names = model.state_names();
+    // A model whose state already fills the capacity still augments with
+    // nothing; report the impossible case loudly in debug builds only.
+    debug_assert!(names.len() <= varmass::integrate::DYN_CAPACITY);
+    match Augmented::new(model, Vec::new(), Vec::new()) {
+        Ok(model) => model,
+        Err(e) => panic!("a built model could not be run: {e}"),
+    }
+}
+
+/// Forwards a model run's samples, with quantities, to a [`RunObserver`].
+struct ModelForward<'o> {
+    inner: &'o mut dyn RunObserver,
+    mode: OutputMode,
+    grid: Vec<f64>,
+}
+
+impl ModelObserver for ModelForward<'_> {
+    fn mode(&self) -> OutputMode {
+        self.mode
+    }
+    fn grid(&self) -> &[f64] {
+        &self.grid
+    }
+    fn wants_quantities(&self) -> bool {
+        self.inner.wants_samples()
+    }
+    fn sample(&mut self, t: f64, y: &DynState, quantities: &[f64]) {
+        self.inner.sample(t, y.as_slice(), quantities);
+    }
+}
+
+/// Runs the augmented model from its initial state, with samples (and
+/// quantities) when `observer` wants them, then reports its events.
+fn run_augmented<M: Model + Clone>(
+    model: &mut Augmented<M>,
+    solver: &mut Solver<DynState>,
+    t_end: f64,
+    variables: &[Quantity],
+    settings: &RunSettings,
+    observer: &mut dyn RunObserver,
+) -> Result<RunEnd, SolveFailure> {
+    let (t0, y0) = model.initial();
+    let (mode, times) = match (observer.wants_samples(), settings.grid_step_s) {
+        (false, _) => (OutputMode::EventsOnly, Vec::new()),
+        (true, None) => (OutputMode::EveryStep, Vec::new()),
+        (true, Some(step)) => (OutputMode::Grid, grid((t0, t_end), step)),
+    };
+    let wants = observer.wants_samples();
+    let outcome = {
+        let mut forward = ModelForward {
+            inner: observer,
+            mode,
+            grid: times,
+        };
+        simulate_observed(model, solver, t_end, &mut forward)
+    }
+    .map_err(|e| solve_failure(&e, variables, (t0, &y0)))?;
+    if let Some((t, why)) = model.failure() {
+        return Err(SolveFailure {
+            message: why.clone(),
+            t: *t,
+            state: variables
+                .iter()
+                .zip(outcome.y.as_slice())
+                .map(|(q, v)| (q.name.clone(), q.unit.clone(), *v))
+                .collect(),
+        });
+    }
+    for hit in &outcome.events {
+        observer.event(&hit.name, hit.t, hit.y.as_slice(), &hit.quantities);
+    }
+    let mut quantities = Vec::new();
+    if wants {
+        quantities.resize(model.quantities().len(), 0.0);
+        model.evaluate_quantities(outcome.t, &outcome.y, &mut quantities);
+    }
+    Ok(end_of(&outcome, quantities, model.actions_run().to_vec()))
+}
+
+/// The [`RunEnd`] of a library run.
+fn end_of(outcome: &RunOutcome, quantities: Vec<f64>, actions: Vec<varmass::model::ActionRecord>) -> RunEnd {
+    RunEnd {
+        t: outcome.t,
+        state: outcome.y.as_slice().to_vec(),
+        stop: match &outcome.stop {
+            RunStop::TimeLimit => "end_time".to_string(),
+            RunStop::Event { name } => name.clone(),
+            RunStop::PhaseLimit => "phase_limit".to_string(),
+        },
+        stats: outcome.stats,
+        quantities,
+        actions,
     }
 }
 
@@ -311,16 +567,7 @@ pub fn run_with_solver<M: Model>(
     }
     .map_err(|e| solve_failure(&e, variables, (t0, &y0)))?;
     for hit in &outcome.events {
-        observer.event(&hit.name, hit.t, hit.y.as_slice());
+        observer.event(&hit.name, hit.t, hit.y.as_slice(), &[]);
     }
-    Ok(RunEnd {
-        t: outcome.t,
-        state: outcome.y.as_slice().to_vec(),
-        stop: match &outcome.stop {
-            RunStop::TimeLimit => "end_time".to_string(),
-            RunStop::Event { name } => name.clone(),
-            RunStop::PhaseLimit => "phase_limit".to_string(),
-        },
-        stats: outcome.stats,
-    })
+    Ok(end_of(&outcome, Vec::new(), Vec::new()))
 }

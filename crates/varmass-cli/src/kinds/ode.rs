@@ -208,6 +208,8 @@ impl Simulation for OdeSimulation {
                     state: self.initial.as_slice().to_vec(),
                     stop: events.name(index).to_string(),
                     stats: Stats::default(),
+                    quantities: Vec::new(),
+                    actions: Vec::new(),
                 });
             }
         }
@@ -222,6 +224,8 @@ impl Simulation for OdeSimulation {
                 StopReason::Event { index } => events.name(index).to_string(),
             },
             stats: outcome.stats,
+            quantities: Vec::new(),
+            actions: Vec::new(),
         })
     }
 }

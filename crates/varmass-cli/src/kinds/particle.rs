@@ -141,6 +141,9 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
         .map(|f| f.into_force(dimension))
         .collect();
     places.add_items("forces", forces_node.as_ref());
+    let (force_names, forces_off) = laws::forces::read_force_labels(forces_node.as_ref())?;
+    particle.force_names = force_names;
+    particle.forces_off = forces_off;
     particle.separations = read_separations(&separation_nodes, context, &particle, &mut places)?;
     particle.track_impulse = match table.get("impulse") {
         Some(node) => node.boolean()?,

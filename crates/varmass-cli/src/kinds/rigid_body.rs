@@ -271,7 +271,7 @@ impl std::fmt::Debug for RigidBodySimulation {
 impl RigidBodySimulation {
     /// The library's system.
     pub fn system(&self) -> &RigidBodySystem {
-        &self.runner.model
+        self.runner.inner()
     }
 }
 
@@ -577,6 +577,22 @@ impl Simulation for RigidBodySimulation {
 
     fn diagnostics(&self) -> Vec<Diagnostic> {
         self.diagnostics.clone()
+    }
+
+    fn quantities(&self) -> Vec<Quantity> {
+        self.runner.quantities()
+    }
+
+    fn check_action(&self, action: &varmass::model::ModelAction) -> std::result::Result<(), String> {
+        self.runner.check_action(action)
+    }
+
+    fn augment(&mut self, additions: crate::simulation::Additions) -> std::result::Result<(), String> {
+        self.runner.augment_variables(additions, &mut self.variables)
+    }
+
+    fn takes_events(&self) -> bool {
+        true
     }
 
     fn event_names(&self) -> Vec<String> {

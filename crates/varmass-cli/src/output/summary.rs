@@ -47,6 +47,24 @@ pub struct Summary {
     /// absent when there are none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+    /// The actions events ran, in order; absent when there were none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub actions: Vec<ActionEntry>,
+    /// Quantities the text summary leaves out (they are in the JSON and the
+    /// CSV): the model's many published quantities beyond its classic few.
+    #[serde(skip)]
+    pub text_hidden: Vec<String>,
+}
+
+/// One action that an event ran.
+#[derive(Debug, Clone, Serialize)]
+pub struct ActionEntry {
+    /// The event.
+    pub event: String,
+    /// When, s.
+    pub t: f64,
+    /// What it did.
+    pub action: String,
 }
 
 /// One event.
@@ -128,6 +146,15 @@ impl Summary {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
     }
 
+    /// `values` without the quantities the text leaves out.
+    fn shown(&self, values: &Values) -> Values {
+        values
+            .iter()
+            .filter(|(name, _)| !self.text_hidden.contains(name))
+            .map(|(name, v)| (name.clone(), v.clone()))
+            .collect()
+    }
+
     /// The text `varmass run` prints.
     pub fn to_text(&self) -> String {
         let unit_of = |name: &str| {
@@ -162,10 +189,22 @@ impl Summary {
                     format_rounded(e.t, TEXT_DIGITS),
                     show(&e.state)
                 ));
-                if !e.diagnostics.is_empty() {
-                    out.push_str(&format!("; {}", show(&e.diagnostics)));
+                let shown = self.shown(&e.diagnostics);
+                if !shown.is_empty() {
+                    out.push_str(&format!("; {}", show(&shown)));
                 }
                 out.push('\n');
+            }
+        }
+        if !self.actions.is_empty() {
+            out.push_str("actions:\n");
+            for a in &self.actions {
+                out.push_str(&format!(
+                    "  t = {} s, {}: {}\n",
+                    format_rounded(a.t, TEXT_DIGITS),
+                    a.event,
+                    a.action
+                ));
             }
         }
         out.push_str(&format!(
@@ -174,8 +213,9 @@ impl Summary {
             format_rounded(self.end.t, TEXT_DIGITS),
             show(&self.end.state)
         ));
-        if !self.end.diagnostics.is_empty() {
-            out.push_str(&format!("; {}", show(&self.end.diagnostics)));
+        let shown = self.shown(&self.end.diagnostics);
+        if !shown.is_empty() {
+            out.push_str(&format!("; {}", show(&shown)));
         }
         out.push_str(&format!(
             "\nsolver: {} right-hand-side evaluations, {} steps accepted, {} rejected\n",

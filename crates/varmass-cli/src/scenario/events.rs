@@ -12,20 +12,68 @@
 //! name = "check"
 //! at = 2.5                 # or a fixed time, s
 //!
+//! [[events]]
+//! name = "max_q"
+//! extremum = "max"         # or an extremum ("max", "min", "either")...
+//! of = "dynamic_pressure"  # ...of this formula
+//!
+//! [[events]]
+//! name = "deploy"
+//! after = "apogee"         # or a delay after another event (default 0 s)
+//! delay = 1.5
+//! actions = [{ enable_force = "chute" }, { set = { vx = "0" } }]
+//!
 //! [diagnostics]
 //! energy = { formula = "0.5 * v^2 + 0.5 * k * x^2", unit = "J/kg" }
 //! speed = "abs(v)"         # short form, no unit
 //! ```
 
 use varmass::integrate::Crossing;
+use varmass::model::{Extremum, ModelAction};
 
-use crate::formula::{Formula, Namespace};
+use crate::formula::{Formula, Namespace, Role};
 use crate::scenario::compile_formula;
-use crate::scenario::reader::{quoted_list, Node, Result, Table};
-use crate::simulation::{Quantity, Trigger, UserEvent};
+use crate::scenario::reader::{backquoted_list, quoted_list, Node, Result, Table};
+use crate::simulation::{ActionSpec, Quantity, Trigger, UserEvent};
 
-/// Keys of one `[[events]]` entry.
+/// Keys of one `[[events]]` entry of a kind without actions (the ode
+/// kind, a rigid body's watches).
 pub const EVENT_KEYS: &[&str] = &["name", "when", "at", "direction", "terminal"];
+
+/// Keys of one `[[events]]` entry of a model kind.
+pub const MODEL_EVENT_KEYS: &[&str] = &[
+    "name",
+    "when",
+    "at",
+    "direction",
+    "terminal",
+    "extremum",
+    "of",
+    "after",
+    "delay",
+    "actions",
+];
+
+/// The verbs of an action table, each with what it takes.
+pub const ACTION_KEYS: &[&str] = &[
+    "set",
+    "start_stream",
+    "stop_stream",
+    "enable_force",
+    "disable_force",
+    "scale_force",
+    "factor",
+    "drop_mass",
+];
+
+/// What a model kind lets events do: which model actions it can carry out.
+pub struct ActionContext<'a> {
+    /// Checks a model action (the names it refers to), with the reason
+    /// when refused.
+    pub check: &'a dyn Fn(&ModelAction) -> std::result::Result<(), String>,
+    /// Names of the events the model has (for `after`).
+    pub model_events: &'a [&'a str],
+}
 
 /// Keys of a diagnostic given as a table.
 pub const DIAGNOSTIC_KEYS: &[&str] = &["formula", "unit"];
@@ -39,6 +87,7 @@ pub fn read_events(
     node: Option<Node<'_>>,
     namespace: &Namespace,
     reserved: &[&str],
+    actions: Option<&ActionContext<'_>>,
 ) -> Result<Vec<UserEvent>> {
     let Some(node) = node else {
         return Ok(Vec::new());
@@ -53,8 +102,12 @@ pub fn read_events(
         )));
     }
     let mut events: Vec<UserEvent> = Vec::new();
-    for item in items {
-        let table = item.table(EVENT_KEYS)?;
+    for item in &items {
+        let table = item.table(if actions.is_some() {
+            MODEL_EVENT_KEYS
+        } else {
+            EVENT_KEYS
+        })?;
         let name_node = table.required("name", "\"a name\"")?;
         let name = name_node.label()?.trim();
         if name.is_empty() {
@@ -73,49 +126,251 @@ pub fn read_events(
                 .error(format!("there is already an event named \"{name}\""))
                 .expected("a name of its own for each event"));
         }
-        let trigger = match (table.get("when"), table.get("at")) {
-            (Some(_), Some(at)) => {
-                return Err(
-                    at.error("an event has either `when` (a formula) or `at` (a time), not both")
-                )
-            }
-            (None, None) => {
-                return Err(table
-                    .error(format!("the event \"{name}\" says neither `when` nor `at`"))
-                    .expected("`when = \"<formula>\"` or `at = <time in s>`"))
-            }
-            (Some(when), None) => {
-                let crossing = match table.get("direction") {
-                    None => Crossing::Either,
-                    Some(d) => match d.choice(&["falling", "rising", "either"])? {
-                        "falling" => Crossing::Falling,
-                        "rising" => Crossing::Rising,
-                        _ => Crossing::Either,
-                    },
-                };
-                Trigger::Zero {
-                    formula: Box::new(compile_formula(&when, namespace)?),
-                    crossing,
-                }
-            }
-            (None, Some(at)) => {
-                if let Some(d) = table.get("direction") {
-                    return Err(d.error("`direction` applies only to an event with `when`"));
-                }
-                Trigger::At(at.number()?)
-            }
-        };
+        let trigger = read_trigger(&table, name, namespace)?;
         let terminal = match table.get("terminal") {
             Some(n) => n.boolean()?,
             None => false,
+        };
+        let event_actions = match (actions, table.get("actions")) {
+            (Some(context), Some(node)) => read_actions(&node, namespace, context)?,
+            _ => Vec::new(),
         };
         events.push(UserEvent {
             name: name.to_string(),
             trigger,
             terminal,
+            actions: event_actions,
         });
     }
+    // `after` names an event of the model or of the scenario.
+    if let Some(context) = actions {
+        for (event, item) in events.iter().zip(items) {
+            if let Trigger::After { event: followed, .. } = &event.trigger {
+                let known = context.model_events.contains(&followed.as_str())
+                    || events.iter().any(|e| &e.name == followed);
+                if !known {
+                    let mut names: Vec<&str> = context.model_events.to_vec();
+                    names.extend(events.iter().map(|e| e.name.as_str()));
+                    let table = item.table(MODEL_EVENT_KEYS)?;
+                    let node = table.required("after", "an event name")?;
+                    return Err(node
+                        .error(format!("there is no event named \"{followed}\""))
+                        .expected(format!("one of {}", quoted_list(&names)))
+                        .maybe_help(crate::error::did_you_mean(followed, names.iter().copied())));
+                }
+            }
+        }
+    }
     Ok(events)
+}
+
+/// The trigger of one `[[events]]` entry: exactly one of `when`, `at`,
+/// `extremum` (with `of`) and `after` (with `delay`).
+fn read_trigger(table: &Table<'_>, name: &str, namespace: &Namespace) -> Result<Trigger> {
+    let given: Vec<(&str, Node<'_>)> = ["when", "at", "extremum", "after"]
+        .iter()
+        .filter_map(|key| table.get(key).map(|n| (*key, n)))
+        .collect();
+    if given.len() > 1 {
+        return Err(given[1].1.error(format!(
+            "an event has one of `when`, `at`, `extremum` and `after`; this one has `{}` and `{}`",
+            given[0].0, given[1].0
+        )));
+    }
+    let Some((key, node)) = given.into_iter().next() else {
+        return Err(table
+            .error(format!("the event \"{name}\" says neither `when` nor `at`"))
+            .expected("`when = \"<formula>\"`, `at = <time in s>`, `extremum = \"max\"` with `of`, or `after = \"<event>\"`"));
+    };
+    for (other, applies) in [("direction", "when"), ("of", "extremum"), ("delay", "after")] {
+        if let Some(n) = table.get(other) {
+            if key != applies {
+                return Err(n.error(format!("`{other}` applies only to an event with `{applies}`")));
+            }
+        }
+    }
+    Ok(match key {
+        "when" => {
+            let crossing = match table.get("direction") {
+                None => Crossing::Either,
+                Some(d) => match d.choice(&["falling", "rising", "either"])? {
+                    "falling" => Crossing::Falling,
+                    "rising" => Crossing::Rising,
+                    _ => Crossing::Either,
+                },
+            };
+            Trigger::Zero {
+                formula: Box::new(compile_formula(&node, namespace)?),
+                crossing,
+            }
+        }
+        "at" => Trigger::At(node.number()?),
+        "extremum" => {
+            let extremum = match node.choice(&["max", "min", "either"])? {
+                "max" => Extremum::Maximum,
+                "min" => Extremum::Minimum,
+                _ => Extremum::Either,
+            };
+            let of = table.required("of", "\"<formula>\" (the quantity whose extremum it is)")?;
+            Trigger::Extremum {
+                formula: Box::new(compile_formula(&of, namespace)?),
+                extremum,
+            }
+        }
+        _ => {
+            let delay_s = match table.get("delay") {
+                Some(d) => {
+                    let v = d.number()?;
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(d.error(format!("`delay` is {v}")).expected("a delay >= 0 s"));
+                    }
+                    v
+                }
+                None => 0.0,
+            };
+            Trigger::After {
+                event: node.label()?.trim().to_string(),
+                delay_s,
+            }
+        }
+    })
+}
+
+/// Reads an event's `actions`: an array of tables, each with one verb.
+fn read_actions(
+    node: &Node<'_>,
+    namespace: &Namespace,
+    context: &ActionContext<'_>,
+) -> Result<Vec<ActionSpec>> {
+    let items = node.array().map_err(|e| {
+        e.expected("an array of action tables, e.g. [{ enable_force = \"chute\" }]")
+    })?;
+    let mut actions = Vec::new();
+    for item in &items {
+        let table = item.table(ACTION_KEYS)?;
+        let verbs: Vec<&str> = ACTION_KEYS
+            .iter()
+            .copied()
+            .filter(|k| *k != "factor" && table.get(k).is_some())
+            .collect();
+        let verb = match verbs.as_slice() {
+            [verb] => *verb,
+            [] => {
+                return Err(item
+                    .error("an action with no verb")
+                    .expected(format!("one of {}", backquoted_list(&ACTION_KEYS[..5]))))
+            }
+            [first, second, ..] => {
+                return Err(item.error(format!(
+                    "one verb per action table; this one has `{first}` and `{second}`"
+                )))
+            }
+        };
+        if let Some(f) = table.get("factor") {
+            if verb != "scale_force" {
+                return Err(f.error("`factor` goes with `scale_force`"));
+            }
+        }
+        let value = table.required(verb, "a value")?;
+        let model = |action: ModelAction, at: &Node<'_>| -> Result<ActionSpec> {
+            (context.check)(&action).map_err(|why| at.error(why))?;
+            Ok(ActionSpec::Model(action))
+        };
+        match verb {
+            "set" => {
+                let sets = value.open_table().map_err(|e| {
+                    e.expected("a table of variable = formula, e.g. set = { vx = \"0\" }")
+                })?;
+                for (variable, key_span, formula) in sets.entries() {
+                    let settable = namespace
+                        .names_with_role(Role::State)
+                        .contains(&variable);
+                    if !settable {
+                        return Err(sets
+                            .source
+                            .error(key_span, format!("`{variable}` is not a state variable"))
+                            .expected(format!(
+                                "one of {}",
+                                backquoted_list(&namespace.names_with_role(Role::State))
+                            )));
+                    }
+                    actions.push(ActionSpec::Set {
+                        variable: variable.to_string(),
+                        value: compile_formula(&formula, namespace)?,
+                    });
+                }
+            }
+            "start_stream" => actions.push(model(
+                ModelAction::StartStream(value.label()?.to_string()),
+                &value,
+            )?),
+            "stop_stream" => actions.push(model(
+                ModelAction::StopStream(value.label()?.to_string()),
+                &value,
+            )?),
+            "enable_force" | "disable_force" => actions.push(model(
+                ModelAction::SetForceFactor {
+                    name: value.label()?.to_string(),
+                    factor: if verb == "enable_force" { 1.0 } else { 0.0 },
+                },
+                &value,
+            )?),
+            "scale_force" => {
+                let factor = table.required("factor", "a factor >= 0")?;
+                actions.push(model(
+                    ModelAction::SetForceFactor {
+                        name: value.label()?.to_string(),
+                        factor: factor.number()?,
+                    },
+                    &factor,
+                )?)
+            }
+            _ => actions.push(model(
+                ModelAction::DropMass {
+                    mass_kg: value.number()?,
+                },
+                &value,
+            )?),
+        }
+    }
+    Ok(actions)
+}
+
+/// Keys of an integral given as a table.
+pub const INTEGRAL_KEYS: &[&str] = &["integrand", "unit", "initial"];
+
+/// Reads one `[integrals]` entry: `name = "integrand"` or
+/// `name = { integrand = "...", unit = "J", initial = 0 }` (theory (V.5)).
+pub fn read_integral(
+    name: &str,
+    key_span: std::ops::Range<usize>,
+    node: &Node<'_>,
+    namespace: &Namespace,
+    context: &crate::scenario::Context<'_>,
+) -> Result<crate::simulation::IntegralSpec> {
+    if let Err(why) = crate::formula::check_name(name) {
+        return Err(node.source.error(key_span, why));
+    }
+    let (integrand, unit, initial_value) = match node.value {
+        toml::de::DeValue::Table(_) => {
+            let t = node.table(INTEGRAL_KEYS)?;
+            let unit = match t.get("unit") {
+                Some(u) => u.label()?.to_string(),
+                None => String::new(),
+            };
+            let initial = match t.get("initial") {
+                Some(i) => context.constant(&i)?,
+                None => 0.0,
+            };
+            (t.required("integrand", "\"<formula>\"")?, unit, initial)
+        }
+        _ => (node.clone(), String::new(), 0.0),
+    };
+    Ok(crate::simulation::IntegralSpec {
+        quantity: Quantity::new(name, unit),
+        integrand: compile_formula(&integrand, namespace)?,
+        initial_value,
+    })
 }
 
 /// A user diagnostic: a quantity computed from the state at each sample.

@@ -35,6 +35,7 @@ pub const SHARED_SECTIONS: &[&str] = &[
     "parameters",
     "integrator",
     "events",
+    "integrals",
     "diagnostics",
     "output",
 ];
@@ -74,7 +75,10 @@ impl std::fmt::Debug for Scenario {
 impl Scenario {
     /// A scope for the diagnostics: t and the state.
     pub fn scope(&self) -> Scope {
-        Scope::new(self.simulation.variables().len(), 0)
+        Scope::new(
+            self.simulation.variables().len(),
+            self.simulation.quantities().len(),
+        )
     }
 }
 
@@ -240,17 +244,84 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
                 backquoted_list(kind.keys)
             ))
     })?;
-    let simulation = (kind.read)(&section.table(kind.keys)?, &context)?;
+    let mut simulation = (kind.read)(&section.table(kind.keys)?, &context)?;
 
-    let states: Vec<(&str, Range<usize>)> = simulation
+    // The namespace of every scenario formula: t, the model's state, the
+    // integrals, then the model's quantities (as `Augmented` lays them out).
+    let integrals_table = top.get("integrals").map(|n| n.open_table()).transpose()?;
+    let integral_entries = integrals_table
+        .as_ref()
+        .map(|t| t.entries())
+        .unwrap_or_default();
+    let model_variables: Vec<String> = simulation
         .variables()
         .iter()
-        .map(|q| (q.name.as_str(), section.span.clone()))
+        .map(|q| q.name.clone())
         .collect();
-    let namespace = context.namespace(&states)?;
+    let mut states: Vec<(&str, Range<usize>)> = model_variables
+        .iter()
+        .map(|name| (name.as_str(), section.span.clone()))
+        .collect();
+    for (name, key_span, _) in &integral_entries {
+        states.push((name, key_span.clone()));
+    }
+    let mut namespace = context.namespace(&states)?;
+    let quantities = simulation.quantities();
+    for q in &quantities {
+        if namespace.slot(&q.name).is_some() {
+            return Err(section
+                .error(format!(
+                    "the model publishes a quantity `{}`, which is also a variable or parameter",
+                    q.name
+                ))
+                .expected("parameter and integral names other than the model's quantities"));
+        }
+        namespace
+            .push(&q.name, Role::Derived)
+            .map_err(|why| section.error(why))?;
+    }
+    let mut integrals = Vec::new();
+    for (name, key_span, node) in &integral_entries {
+        integrals.push(events::read_integral(name, key_span.clone(), node, &namespace, &context)?);
+    }
     let model_events = simulation.event_names();
     let reserved: Vec<&str> = model_events.iter().map(String::as_str).collect();
-    let events = events::read_events(top.get("events"), &namespace, &reserved)?;
+    let takes_events = simulation.takes_events();
+    let check = |action: &varmass::model::ModelAction| simulation.check_action(action);
+    let action_context = events::ActionContext {
+        check: &check,
+        model_events: &reserved,
+    };
+    let read = events::read_events(
+        top.get("events"),
+        &namespace,
+        &reserved,
+        takes_events.then_some(&action_context),
+    )?;
+    let events = if takes_events {
+        let additions = crate::simulation::Additions {
+            integrals,
+            events: read,
+        };
+        simulation.augment(additions).map_err(|why| {
+            let at = top
+                .get("events")
+                .or_else(|| top.get("integrals"))
+                .map_or(section.span.clone(), |n| n.span.clone());
+            source.error(at, format!("the scenario's events cannot be added: {why}"))
+        })?;
+        Vec::new()
+    } else {
+        if let Some(node) = top.get("integrals") {
+            return Err(node
+                .error(format!(
+                    "[integrals] needs a model kind (particle, rocket, chain, drum, rigid_body), not {}",
+                    kind.name
+                ))
+                .expected("an integral written as a state variable of the [ode] instead"));
+        }
+        read
+    };
     let variable_names: Vec<&str> = simulation
         .variables()
         .iter()
@@ -274,6 +345,7 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
         let known: Vec<&str> = variable_names
             .iter()
             .copied()
+            .chain(quantities.iter().map(|q| q.name.as_str()))
             .chain(diagnostics.iter().map(|d| d.quantity.name.as_str()))
             .collect();
         for (name, span) in plot.iter().zip(&output.plot_nodes) {
@@ -288,7 +360,7 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
             }
         }
     }
-    let scope = Scope::new(simulation.variables().len(), 0);
+    let scope = Scope::new(simulation.variables().len(), quantities.len());
     Ok(Scenario {
         name,
         description,

@@ -34,11 +34,11 @@ impl ForceSpec {
 
 /// The types of `[[<kind>.forces]]` and their keys.
 pub const FORCE_TYPES: &[(&str, &[&str])] = &[
-    ("gravity", &["g"]),
-    ("inverse_square_gravity", &["g0", "radius"]),
-    ("drag", &["drag_coefficient", "area", "density", "wind"]),
-    ("constant", &["force"]),
-    ("formula", &["force"]),
+    ("gravity", &["g", "name", "enabled"]),
+    ("inverse_square_gravity", &["g0", "radius", "name", "enabled"]),
+    ("drag", &["drag_coefficient", "area", "density", "wind", "name", "enabled"]),
+    ("constant", &["force", "name", "enabled"]),
+    ("formula", &["force", "name", "enabled"]),
 ];
 
 /// One force, `{ type = "...", ... }`:
@@ -124,6 +124,46 @@ pub fn read_forces(
         .iter()
         .map(|item| read_force(item, context, namespace, dimension))
         .collect()
+}
+
+/// The forces' `name`s and the names of those with `enabled = false` (a
+/// parachute that an event's action turns on), from `[[<kind>.forces]]`.
+/// A force without a name is named by its kind (`gravity`, `drag`,
+/// `force`; `drag_2` for the second drag, and so on).
+pub fn read_force_labels(node: Option<&Node<'_>>) -> Result<(Vec<String>, Vec<String>)> {
+    let Some(node) = node else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let mut names = Vec::new();
+    let mut off = Vec::new();
+    for item in node.array()? {
+        let table = item.open_table()?;
+        let name = match table.get("name") {
+            Some(n) => {
+                let name = n.label()?.trim().to_string();
+                if let Err(why) = crate::formula::check_name(&name) {
+                    return Err(n.error(why));
+                }
+                if names.contains(&name) {
+                    return Err(n.error(format!("two forces are called `{name}`")));
+                }
+                name
+            }
+            None => String::new(),
+        };
+        if let Some(enabled) = table.get("enabled") {
+            if !enabled.boolean()? {
+                if name.is_empty() {
+                    return Err(enabled
+                        .error("a force that starts switched off needs a `name`")
+                        .expected("`name = \"chute\"`, for the action that turns it on"));
+                }
+                off.push(name.clone());
+            }
+        }
+        names.push(name);
+    }
+    Ok((names, off))
 }
 
 /// The laws of a `density = { law = ... }` table and their keys.

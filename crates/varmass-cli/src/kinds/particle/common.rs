@@ -9,18 +9,18 @@ use std::ops::Range;
 use varmass::integrate::OdeSystem;
 use varmass::math::Vec3;
 use varmass::model::{
-    Condition, Dimension, Force, Model, ModelError, Particle, ParticleSystem, StreamKind, Watch,
+    Condition, Dimension, Model, ModelError, Particle, ParticleSystem, StreamKind, Watch,
 };
 
 use crate::error::{InputError, SolveFailure};
-use crate::formula::{Namespace, Role};
+
 use crate::kinds::laws;
 use crate::kinds::model::ModelRunner;
 use crate::kinds::refusal;
 use crate::output::summary::{Summary, TEXT_DIGITS};
 use crate::output::{format_number, format_rounded};
 use crate::scenario::reader::{Node, Result, Table};
-use crate::scenario::{Context, Diagnostic};
+use crate::scenario::Context;
 use crate::simulation::{Quantity, RunEnd, RunObserver, RunSettings, Simulation, UserEvents};
 use crate::source::Source;
 
@@ -282,7 +282,6 @@ pub struct ParticleSimulation {
     runner: ModelRunner<ParticleSystem>,
     variables: Vec<Quantity>,
     span: (f64, f64),
-    diagnostics: Vec<Diagnostic>,
 }
 
 impl std::fmt::Debug for ParticleSimulation {
@@ -302,7 +301,7 @@ impl ParticleSimulation {
         kind: &'static str,
         system: ParticleSystem,
         end_time_s: f64,
-        table: &Table<'_>,
+        _table: &Table<'_>,
     ) -> Result<Self> {
         let variables: Vec<Quantity> = system
             .state_names()
@@ -312,98 +311,20 @@ impl ParticleSimulation {
                 Quantity::new(name, unit)
             })
             .collect();
-        let diagnostics = diagnostics(&system, &variables)
-            .map_err(|why| table.error(format!("internal diagnostic: {why}")))?;
         let span = (system.config().start_time_s, end_time_s);
         Ok(Self {
             kind,
             runner: ModelRunner::new(system),
             variables,
             span,
-            diagnostics,
         })
     }
 
     /// The library's system.
     pub fn system(&self) -> &ParticleSystem {
-        &self.runner.model
+        self.runner.inner()
     }
 
-    /// The kind's diagnostics (speed, momentum, energies).
-    pub fn model_diagnostics(&self) -> &[Diagnostic] {
-        &self.diagnostics
-    }
-}
-
-/// The particle's diagnostics, formulas of t and the state: `momentum`
-/// (1-D) or `speed` (3-D), `kinetic_energy`, and, when every force has a
-/// potential, `potential_energy` and `mechanical_energy` (their sum).
-fn diagnostics(
-    system: &ParticleSystem,
-    variables: &[Quantity],
-) -> std::result::Result<Vec<Diagnostic>, String> {
-    let mut namespace = Namespace::new();
-    for q in variables {
-        namespace.push(&q.name, Role::State)?;
-    }
-    let one = system.config().dimension == Dimension::One;
-    let (z, speed_squared) = if one {
-        ("x", "v^2")
-    } else {
-        ("z", "(vx^2 + vy^2 + vz^2)")
-    };
-    let mut potential: Option<Vec<String>> = Some(Vec::new());
-    for (i, force) in system.config().forces.iter().enumerate() {
-        let term = match force {
-            Force::UniformGravity { gravity_m_s2 } => {
-                namespace.push_constant(&format!("_g{i}"), *gravity_m_s2)?;
-                Some(format!("m * _g{i} * {z}"))
-            }
-            Force::InverseSquareGravity {
-                surface_gravity_m_s2,
-                radius_m,
-            } => {
-                namespace.push_constant(&format!("_g{i}"), *surface_gravity_m_s2)?;
-                namespace.push_constant(&format!("_r{i}"), *radius_m)?;
-                Some(format!("m * _g{i} * _r{i} * (1 - _r{i} / (_r{i} + {z}))"))
-            }
-            Force::Constant(f) => {
-                namespace.push_constant(&format!("_fx{i}"), f.x)?;
-                namespace.push_constant(&format!("_fy{i}"), f.y)?;
-                namespace.push_constant(&format!("_fz{i}"), f.z)?;
-                Some(if one {
-                    format!("(0 - _fz{i} * x)")
-                } else {
-                    format!("(0 - (_fx{i} * x + _fy{i} * y + _fz{i} * z))")
-                })
-            }
-            _ => None,
-        };
-        potential = match (potential, term) {
-            (Some(mut terms), Some(term)) => {
-                terms.push(term);
-                Some(terms)
-            }
-            _ => None,
-        };
-    }
-    let kinetic = format!("0.5 * m * {speed_squared}");
-    let mut entries: Vec<(&str, &str, String)> = Vec::new();
-    if one {
-        entries.push(("momentum", "kg m/s", "m * v".into()));
-    } else {
-        entries.push(("speed", "m/s", format!("sqrt{speed_squared}")));
-    }
-    entries.push(("kinetic_energy", "J", kinetic.clone()));
-    if let Some(terms) = potential.filter(|t| !t.is_empty()) {
-        let sum = terms.join(" + ");
-        entries.push(("potential_energy", "J", sum.clone()));
-        entries.push(("mechanical_energy", "J", format!("{kinetic} + {sum}")));
-    }
-    entries
-        .into_iter()
-        .map(|(name, unit, text)| Diagnostic::internal(name, unit, &text, &namespace))
-        .collect()
 }
 
 impl Simulation for ParticleSimulation {
@@ -427,8 +348,20 @@ impl Simulation for ParticleSimulation {
         }
     }
 
-    fn diagnostics(&self) -> Vec<Diagnostic> {
-        self.diagnostics.clone()
+    fn quantities(&self) -> Vec<Quantity> {
+        self.runner.quantities()
+    }
+
+    fn check_action(&self, action: &varmass::model::ModelAction) -> std::result::Result<(), String> {
+        self.runner.check_action(action)
+    }
+
+    fn augment(&mut self, additions: crate::simulation::Additions) -> std::result::Result<(), String> {
+        self.runner.augment_variables(additions, &mut self.variables)
+    }
+
+    fn takes_events(&self) -> bool {
+        true
     }
 
     fn event_names(&self) -> Vec<String> {

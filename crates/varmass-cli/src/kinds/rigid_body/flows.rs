@@ -270,7 +270,7 @@ pub fn read_moments(
 /// Reads `[[rigid_body.watches]]` (absent means none): entries as
 /// `[[events]]`, whose formulas are of the body.
 pub fn read_watches(node: Option<Node<'_>>, names: &BodyNames) -> Result<Vec<BodyWatch>> {
-    let events = read_events(node, &names.namespace, &[])?;
+    let events = read_events(node, &names.namespace, &[], None)?;
     Ok(events
         .into_iter()
         .map(|e| BodyWatch {
@@ -280,6 +280,11 @@ pub fn read_watches(node: Option<Node<'_>>, names: &BodyNames) -> Result<Vec<Bod
                 Trigger::Zero { formula, crossing } => BodyCondition::Function {
                     function: names.scalar(*formula),
                     crossing,
+                },
+                // `read_events` without actions refuses `extremum` and
+                // `after` at their keys; never reached.
+                Trigger::Extremum { .. } | Trigger::After { .. } => BodyCondition::Time {
+                    time_s: f64::INFINITY,
                 },
             },
             stop: e.terminal,

@@ -14,6 +14,13 @@ use crate::model::ModelAction;
 /// (h² Q‴/6) against round-off (ε Q / h) for Q smooth on the scale of t.
 const PROBE: f64 = 1e-6;
 
+/// A rate |dQ/dt| below FLAT · |Q| / max(|t|, 1 s) counts as no change: a
+/// maximum is where dQ/dt falls through −that, a minimum where it rises
+/// through +that, so that the integration's round-off on a flat Q (a
+/// terminal descent) makes no extrema. It moves a located extremum by
+/// about FLAT · |Q| / (|Q''| max(|t|, 1 s)).
+const FLAT: f64 = 1e-9;
+
 impl<M: Model> Augmented<M> {
     fn terminal(&self, j: usize) -> bool {
         let entry = &self.events[j];
@@ -67,7 +74,19 @@ impl<M: Model> Augmented<M> {
         }
         self.fill(t - h, &probe, reads);
         let behind = function.value(&self.values);
-        (ahead - behind) / (2.0 * h)
+        let rate = (ahead - behind) / (2.0 * h);
+        let flat = FLAT * 0.5 * (ahead + behind).abs() / t.abs().max(1.0);
+        match self.events[j].trigger {
+            Trigger::Extremum {
+                extremum: Extremum::Maximum,
+                ..
+            } => rate + flat,
+            Trigger::Extremum {
+                extremum: Extremum::Minimum,
+                ..
+            } => rate - flat,
+            _ => rate,
+        }
     }
 
     /// Arms the scenario events that follow system event `index`.
