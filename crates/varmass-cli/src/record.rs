@@ -134,7 +134,9 @@ impl Recorder {
             return;
         }
         self.scope.set(t, state);
-        self.scope.derived_mut(q).copy_from_slice(&self.quantity_values);
+        self.scope
+            .derived_mut(q)
+            .copy_from_slice(&self.quantity_values);
         for (value, d) in self.diagnostic_values[q..]
             .iter_mut()
             .zip(&self.diagnostics)

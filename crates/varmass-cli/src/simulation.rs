@@ -228,8 +228,8 @@ pub enum ActionSpec {
     Set {
         /// The variable.
         variable: String,
-        /// The value.
-        value: Formula,
+        /// The value (boxed: it is much larger than the other actions).
+        value: Box<Formula>,
     },
     /// Acts on the model.
     Model(ModelAction),

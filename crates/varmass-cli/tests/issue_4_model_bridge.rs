@@ -22,10 +22,10 @@ impl RunObserver for Collect {
     fn wants_samples(&self) -> bool {
         true
     }
-    fn sample(&mut self, _t: f64, _state: &[f64]) {
+    fn sample(&mut self, _t: f64, _state: &[f64], _quantities: &[f64]) {
         self.samples += 1;
     }
-    fn event(&mut self, name: &str, t: f64, state: &[f64]) {
+    fn event(&mut self, name: &str, t: f64, state: &[f64], _quantities: &[f64]) {
         self.events.push((name.to_string(), t, state.to_vec()));
     }
 }
@@ -50,12 +50,14 @@ fn user_events(terminal_at: Option<f64>) -> UserEvents {
             crossing: Crossing::Falling,
         },
         terminal: false,
+        actions: Vec::new(),
     }];
     if let Some(t) = terminal_at {
         events.push(UserEvent {
             name: "enough".into(),
             trigger: Trigger::At(t),
             terminal: true,
+            actions: Vec::new(),
         });
     }
     UserEvents {

@@ -378,7 +378,7 @@ fn issue_4_examples_check_print_and_write_their_folders() {
     let header = csv.lines().next().unwrap();
     assert_eq!(
         header,
-        "t [s],x [m],y [m],z [m],vx [m/s],vy [m/s],vz [m/s],m [kg],transferred_motor [kg],speed [m/s],kinetic_energy [J]"
+        "t [s],x [m],y [m],z [m],vx [m/s],vy [m/s],vz [m/s],m [kg],transferred_motor [kg],ax [m/s2],ay [m/s2],az [m/s2],speed [m/s],momentum [kg m/s],kinetic_energy [J],thrust [N],rate_motor [kg/s],thrust_motor [N],force_gravity [N],force_drag [N],dynamic_pressure [Pa]"
     );
     // A grid of 0.5 s from 0 to the impact, then the impact itself.
     let times: Vec<f64> = csv

@@ -35,7 +35,7 @@ fn issue_4_check_counts_in_words_with_the_model_events() {
     let ran = varmass(&["check", path.to_str().unwrap()]);
     assert!(
         ran.stdout
-            .contains("0 parameters, 2 events (staging, burnout), 2 diagnostics\n"),
+            .contains("0 parameters, 2 events (staging, burnout), 8 diagnostics\n"),
         "{}",
         ran.stdout
     );

@@ -9,8 +9,8 @@ use varmass::integrate::{Crossing, DynState, Options, Solver, State};
 use varmass::math::Vec3;
 use varmass::model::{
     simulate, simulate_observed, Action, Augmented, Density, EventTrigger, Extremum, Force,
-    Function, Integral, MassStream, Model, ModelAction, ModelObserver, Particle, RateLaw,
-    RunStop, ScenarioEvent, StreamVelocity, Watch,
+    Function, Integral, MassStream, Model, ModelAction, ModelObserver, Particle, RateLaw, RunStop,
+    ScenarioEvent, StreamVelocity, Watch,
 };
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -218,7 +218,11 @@ fn a_parachute_opened_a_delay_after_apogee_reaches_its_terminal_speed() {
     // Until the deployment, free fall: v = −g · 1.5.
     assert!(rel(deploy.y[1], -G * 1.5) < 1e-9);
     let terminal = (2.0 * 2.0 * G / 1.2f64).sqrt();
-    assert!(rel(-run.y[1], terminal) < 1e-9, "{} vs {terminal}", run.y[1]);
+    assert!(
+        rel(-run.y[1], terminal) < 1e-9,
+        "{} vs {terminal}",
+        run.y[1]
+    );
     assert_eq!(model.actions_run().len(), 1);
 }
 
@@ -260,7 +264,12 @@ fn a_stream_started_by_an_event_and_a_mass_dropped_keep_tsiolkovsky() {
     assert!(rel(run.t, 17.0) < 1e-12);
     assert!(rel(run.y[2], 150.0) < 1e-12);
     let dv = C * (900.0f64 / 150.0).ln();
-    assert!(rel(run.y[1], 10.0 + dv) < 1e-10, "{} vs {}", run.y[1], 10.0 + dv);
+    assert!(
+        rel(run.y[1], 10.0 + dv) < 1e-10,
+        "{} vs {}",
+        run.y[1],
+        10.0 + dv
+    );
 }
 
 #[test]
@@ -296,7 +305,9 @@ fn unknown_names_and_impossible_actions_are_refused() {
         actions,
     };
     let bad = [
-        event(vec![Action::Model(ModelAction::StartStream("nozzle".into()))]),
+        event(vec![Action::Model(ModelAction::StartStream(
+            "nozzle".into(),
+        ))]),
         event(vec![Action::Model(ModelAction::SetForceFactor {
             name: "drag".into(),
             factor: 1.0,

@@ -51,7 +51,10 @@ pub fn check(args: &CheckArgs) -> Result<()> {
         format_number(t_end),
         counted(scenario.parameters.entries.len(), "parameter"),
         events,
-        counted(scenario.diagnostics.len(), "diagnostic"),
+        counted(
+            scenario.diagnostics.len() + scenario.simulation.quantities().len(),
+            "diagnostic"
+        ),
     ))?;
     Ok(())
 }

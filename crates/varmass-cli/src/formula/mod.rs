@@ -122,6 +122,15 @@ impl Namespace {
         Ok(slot)
     }
 
+    /// Takes the next slot without a name (a model quantity whose name a
+    /// parameter or variable of the scenario already has: formulas cannot
+    /// name it, but the values keep their layout).
+    pub fn reserve_slot(&mut self) -> usize {
+        let slot = self.slots;
+        self.slots += 1;
+        slot
+    }
+
     /// Adds `name` bound to `value` (a parameter): formulas fold it in.
     pub fn push_constant(&mut self, name: &str, value: f64) -> Result<(), String> {
         self.check_free(name)?;

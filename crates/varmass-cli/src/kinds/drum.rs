@@ -280,12 +280,19 @@ impl Simulation for DrumSimulation {
         self.runner.quantities()
     }
 
-    fn check_action(&self, action: &varmass::model::ModelAction) -> std::result::Result<(), String> {
+    fn check_action(
+        &self,
+        action: &varmass::model::ModelAction,
+    ) -> std::result::Result<(), String> {
         self.runner.check_action(action)
     }
 
-    fn augment(&mut self, additions: crate::simulation::Additions) -> std::result::Result<(), String> {
-        self.runner.augment_variables(additions, &mut self.variables)
+    fn augment(
+        &mut self,
+        additions: crate::simulation::Additions,
+    ) -> std::result::Result<(), String> {
+        self.runner
+            .augment_variables(additions, &mut self.variables)
     }
 
     fn takes_events(&self) -> bool {

@@ -242,7 +242,10 @@ impl ScalarFunction for FormulaFunction {
         self.formula.eval(values)
     }
     fn reads_quantities(&self) -> bool {
-        self.formula.slots().iter().any(|&s| s >= self.first_quantity)
+        self.formula
+            .slots()
+            .iter()
+            .any(|&s| s >= self.first_quantity)
     }
 }
 
@@ -411,7 +414,14 @@ impl<M: Model + Clone> ModelRunner<M> {
             }
         };
         if events.is_empty() {
-            return run_augmented(&mut self.model, solver, t_end, variables, settings, observer);
+            return run_augmented(
+                &mut self.model,
+                solver,
+                t_end,
+                variables,
+                settings,
+                observer,
+            );
         }
         let scope = match self.scope.take() {
             Some(scope) if scope.values().len() == events.scope.values().len() => scope,
@@ -517,7 +527,11 @@ fn run_augmented<M: Model + Clone>(
 }
 
 /// The [`RunEnd`] of a library run.
-fn end_of(outcome: &RunOutcome, quantities: Vec<f64>, actions: Vec<varmass::model::ActionRecord>) -> RunEnd {
+fn end_of(
+    outcome: &RunOutcome,
+    quantities: Vec<f64>,
+    actions: Vec<varmass::model::ActionRecord>,
+) -> RunEnd {
     RunEnd {
         t: outcome.t,
         state: outcome.y.as_slice().to_vec(),

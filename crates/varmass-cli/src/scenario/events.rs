@@ -145,7 +145,10 @@ pub fn read_events(
     // `after` names an event of the model or of the scenario.
     if let Some(context) = actions {
         for (event, item) in events.iter().zip(items) {
-            if let Trigger::After { event: followed, .. } = &event.trigger {
+            if let Trigger::After {
+                event: followed, ..
+            } = &event.trigger
+            {
                 let known = context.model_events.contains(&followed.as_str())
                     || events.iter().any(|e| &e.name == followed);
                 if !known {
@@ -182,10 +185,16 @@ fn read_trigger(table: &Table<'_>, name: &str, namespace: &Namespace) -> Result<
             .error(format!("the event \"{name}\" says neither `when` nor `at`"))
             .expected("`when = \"<formula>\"`, `at = <time in s>`, `extremum = \"max\"` with `of`, or `after = \"<event>\"`"));
     };
-    for (other, applies) in [("direction", "when"), ("of", "extremum"), ("delay", "after")] {
+    for (other, applies) in [
+        ("direction", "when"),
+        ("of", "extremum"),
+        ("delay", "after"),
+    ] {
         if let Some(n) = table.get(other) {
             if key != applies {
-                return Err(n.error(format!("`{other}` applies only to an event with `{applies}`")));
+                return Err(n.error(format!(
+                    "`{other}` applies only to an event with `{applies}`"
+                )));
             }
         }
     }
@@ -222,7 +231,9 @@ fn read_trigger(table: &Table<'_>, name: &str, namespace: &Namespace) -> Result<
                 Some(d) => {
                     let v = d.number()?;
                     if !(v.is_finite() && v >= 0.0) {
-                        return Err(d.error(format!("`delay` is {v}")).expected("a delay >= 0 s"));
+                        return Err(d
+                            .error(format!("`delay` is {v}"))
+                            .expected("a delay >= 0 s"));
                     }
                     v
                 }
@@ -282,9 +293,7 @@ fn read_actions(
                     e.expected("a table of variable = formula, e.g. set = { vx = \"0\" }")
                 })?;
                 for (variable, key_span, formula) in sets.entries() {
-                    let settable = namespace
-                        .names_with_role(Role::State)
-                        .contains(&variable);
+                    let settable = namespace.names_with_role(Role::State).contains(&variable);
                     if !settable {
                         return Err(sets
                             .source
@@ -296,7 +305,7 @@ fn read_actions(
                     }
                     actions.push(ActionSpec::Set {
                         variable: variable.to_string(),
-                        value: compile_formula(&formula, namespace)?,
+                        value: Box::new(compile_formula(&formula, namespace)?),
                     });
                 }
             }

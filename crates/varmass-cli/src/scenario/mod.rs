@@ -268,13 +268,11 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
     let mut namespace = context.namespace(&states)?;
     let quantities = simulation.quantities();
     for q in &quantities {
-        if namespace.slot(&q.name).is_some() {
-            return Err(section
-                .error(format!(
-                    "the model publishes a quantity `{}`, which is also a variable or parameter",
-                    q.name
-                ))
-                .expected("parameter and integral names other than the model's quantities"));
+        // A scenario's own parameter or variable of the same name wins:
+        // the quantity keeps its slot but formulas cannot name it.
+        if namespace.contains(&q.name) {
+            namespace.reserve_slot();
+            continue;
         }
         namespace
             .push(&q.name, Role::Derived)
@@ -282,7 +280,13 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
     }
     let mut integrals = Vec::new();
     for (name, key_span, node) in &integral_entries {
-        integrals.push(events::read_integral(name, key_span.clone(), node, &namespace, &context)?);
+        integrals.push(events::read_integral(
+            name,
+            key_span.clone(),
+            node,
+            &namespace,
+            &context,
+        )?);
     }
     let model_events = simulation.event_names();
     let reserved: Vec<&str> = model_events.iter().map(String::as_str).collect();

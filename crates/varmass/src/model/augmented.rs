@@ -242,7 +242,10 @@ impl<M: Model> Augmented<M> {
                         expected: "finite",
                     })
                 }
-                Trigger::After { event: followed, delay_s } => {
+                Trigger::After {
+                    event: followed,
+                    delay_s,
+                } => {
                     if !(delay_s.is_finite() && *delay_s >= 0.0) {
                         return Err(ModelError::OutOfRange {
                             parameter: format!("{p}.delay"),
@@ -250,7 +253,8 @@ impl<M: Model> Augmented<M> {
                             expected: "finite and >= 0",
                         });
                     }
-                    if !model_events.contains(followed) && !events.iter().any(|e| &e.name == followed)
+                    if !model_events.contains(followed)
+                        && !events.iter().any(|e| &e.name == followed)
                     {
                         return Err(ModelError::UnknownReference {
                             parameter: format!("{p}.after"),
@@ -264,12 +268,14 @@ impl<M: Model> Augmented<M> {
             for action in &event.actions {
                 actions.push(match action {
                     Action::Set { variable, value } => {
-                        let index = variables.iter().position(|v| v == variable).ok_or_else(
-                            || ModelError::UnknownReference {
-                                parameter: format!("{p}.actions.set"),
-                                name: variable.clone(),
-                            },
-                        )?;
+                        let index =
+                            variables
+                                .iter()
+                                .position(|v| v == variable)
+                                .ok_or_else(|| ModelError::UnknownReference {
+                                    parameter: format!("{p}.actions.set"),
+                                    name: variable.clone(),
+                                })?;
                         Resolved::Set {
                             index,
                             value: value.clone(),

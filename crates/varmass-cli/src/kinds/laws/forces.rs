@@ -35,8 +35,21 @@ impl ForceSpec {
 /// The types of `[[<kind>.forces]]` and their keys.
 pub const FORCE_TYPES: &[(&str, &[&str])] = &[
     ("gravity", &["g", "name", "enabled"]),
-    ("inverse_square_gravity", &["g0", "radius", "name", "enabled"]),
-    ("drag", &["drag_coefficient", "area", "density", "wind", "name", "enabled"]),
+    (
+        "inverse_square_gravity",
+        &["g0", "radius", "name", "enabled"],
+    ),
+    (
+        "drag",
+        &[
+            "drag_coefficient",
+            "area",
+            "density",
+            "wind",
+            "name",
+            "enabled",
+        ],
+    ),
     ("constant", &["force", "name", "enabled"]),
     ("formula", &["force", "name", "enabled"]),
 ];

@@ -188,10 +188,7 @@ impl<M: Model> OdeSystem for Augmented<M> {
         }
         match self.scenario(index) {
             Some(j) => self.spec_of(j),
-            None => EventSpec::time(
-                self.failure.as_ref().map_or(f64::INFINITY, |f| f.0),
-                true,
-            ),
+            None => EventSpec::time(self.failure.as_ref().map_or(f64::INFINITY, |f| f.0), true),
         }
     }
 
@@ -218,9 +215,17 @@ impl<M: Model> OdeSystem for Augmented<M> {
 impl<M: Model> Model for Augmented<M> {
     fn initial(&self) -> (f64, DynState) {
         let (t0, sub) = self.model.initial();
-        let mut values = sub.as_slice().to_vec();
-        values.extend(self.integrals.iter().map(|i| i.initial_value));
-        (t0, DynState::from_slice(&values).unwrap_or(sub))
+        if self.integrals.is_empty() {
+            return (t0, sub);
+        }
+        let Ok(mut y) = DynState::zeros(self.n + self.integrals.len()) else {
+            return (t0, sub);
+        };
+        y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+        for (slot, integral) in y.as_mut_slice()[self.n..].iter_mut().zip(&self.integrals) {
+            *slot = integral.initial_value;
+        }
+        (t0, y)
     }
 
     fn event_name(&self, index: usize) -> &str {
