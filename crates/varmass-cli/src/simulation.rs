@@ -277,12 +277,16 @@ pub struct UserEvent {
     pub terminal: bool,
     /// What it does (besides ending the run when terminal), in order.
     pub actions: Vec<ActionSpec>,
+    /// At most this many firings (`limit`), if limited.
+    pub limit: Option<u32>,
 }
 
 impl UserEvent {
     /// An event that only records (or stops): a zero or a time, no actions.
     pub fn is_plain(&self) -> bool {
-        self.actions.is_empty() && matches!(self.trigger, Trigger::Zero { .. } | Trigger::At(_))
+        self.actions.is_empty()
+            && self.limit.is_none()
+            && matches!(self.trigger, Trigger::Zero { .. } | Trigger::At(_))
     }
 }
 

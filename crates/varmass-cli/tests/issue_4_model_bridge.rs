@@ -51,6 +51,7 @@ fn user_events(terminal_at: Option<f64>) -> UserEvents {
         },
         terminal: false,
         actions: Vec::new(),
+        limit: None,
     }];
     if let Some(t) = terminal_at {
         events.push(UserEvent {
@@ -58,6 +59,7 @@ fn user_events(terminal_at: Option<f64>) -> UserEvents {
             trigger: Trigger::At(t),
             terminal: true,
             actions: Vec::new(),
+            limit: None,
         });
     }
     UserEvents {

@@ -127,6 +127,7 @@ fn a_minimum_of_velocity_is_where_thrust_equals_weight() {
                 extremum: Extremum::Minimum,
             },
             actions: vec![Action::Stop],
+            limit: None,
         }],
     )
     .unwrap();
@@ -165,6 +166,7 @@ fn a_velocity_set_at_an_event_equals_a_second_run_from_that_state() {
                 value: Arc::new(move |v: &[f64]| -v[vx]),
             },
         ],
+        limit: None,
     };
     let mut model = Augmented::new(base, vec![], vec![turn]).unwrap();
     let run = simulate(&mut model, &mut tight(), 5.0, &mut ()).unwrap();
@@ -208,6 +210,7 @@ fn a_parachute_opened_a_delay_after_apogee_reaches_its_terminal_speed() {
             name: "chute".into(),
             factor: 1.0,
         })],
+        limit: None,
     };
     let mut model = Augmented::new(base, vec![], vec![open]).unwrap();
     let run = simulate(&mut model, &mut tight(), 60.0, &mut ()).unwrap();
@@ -252,11 +255,13 @@ fn a_stream_started_by_an_event_and_a_mass_dropped_keep_tsiolkovsky() {
             name: "drop".into(),
             trigger: EventTrigger::Time { time_s: 1.0 },
             actions: vec![Action::Model(ModelAction::DropMass { mass_kg: 100.0 })],
+            limit: None,
         },
         ScenarioEvent {
             name: "ignite".into(),
             trigger: EventTrigger::Time { time_s: 2.0 },
             actions: vec![Action::Model(ModelAction::StartStream("engine".into()))],
+            limit: None,
         },
     ];
     let mut model = Augmented::new(base, vec![], events).unwrap();
@@ -287,6 +292,7 @@ fn a_zero_event_that_stops_ends_the_run_there() {
             crossing: Crossing::Rising,
         },
         actions: vec![Action::Stop],
+        limit: None,
     };
     let mut model = Augmented::new(base, vec![], vec![below]).unwrap();
     let run = simulate(&mut model, &mut tight(), 10.0, &mut ()).unwrap();
@@ -303,6 +309,7 @@ fn unknown_names_and_impossible_actions_are_refused() {
         name: "e".into(),
         trigger: EventTrigger::Time { time_s: 1.0 },
         actions,
+        limit: None,
     };
     let bad = [
         event(vec![Action::Model(ModelAction::StartStream(
@@ -331,12 +338,14 @@ fn unknown_names_and_impossible_actions_are_refused() {
             delay_s: 1.0,
         },
         actions: vec![],
+        limit: None,
     };
     assert!(Augmented::new(base.clone(), vec![], vec![follows_nothing]).is_err());
     let taken = ScenarioEvent {
         name: "burnout".into(),
         trigger: EventTrigger::Time { time_s: 1.0 },
         actions: vec![],
+        limit: None,
     };
     assert!(Augmented::new(base, vec![], vec![taken]).is_err());
 }
@@ -372,4 +381,72 @@ fn samples_carry_the_quantities_of_the_phase_they_belong_to() {
     }
     assert!(keep.0.iter().any(|(t, _)| *t > 30.0));
     let _ = run.y.as_slice();
+}
+
+#[test]
+fn a_maximum_at_a_kink_between_phases_fires_at_the_transition() {
+    // The climbing speed of the vertical rocket peaks at burnout (t = 30 s),
+    // where dv/dt jumps from T/m − g > 0 to −g: no zero of dv/dt inside a
+    // phase, a sign change across the transition.
+    let base = vertical_rocket().build().unwrap();
+    let probe = Augmented::new(base.clone(), vec![], vec![]).unwrap();
+    let v = slot(&probe, "v");
+    let fastest = ScenarioEvent::new(
+        "fastest",
+        EventTrigger::Extremum {
+            function: function(v),
+            extremum: Extremum::Maximum,
+        },
+    );
+    let mut model = Augmented::new(base, vec![], vec![fastest]).unwrap();
+    let run = simulate(&mut model, &mut tight(), 60.0, &mut ()).unwrap();
+    let hits: Vec<_> = run.events.iter().filter(|e| e.name == "fastest").collect();
+    assert_eq!(hits.len(), 1, "{:?}", run.events);
+    assert_eq!(hits[0].t, 30.0);
+    let v_burnout = C * 4f64.ln() - G * 30.0;
+    assert!(rel(hits[0].y[1], v_burnout) < 1e-10);
+}
+
+#[test]
+fn a_limited_event_fires_no_more_than_its_limit() {
+    // x'' = −x from x = 1: x crosses 0 at π/2, 3π/2, 5π/2, ... The event
+    // limited to 2 fires at the first two only.
+    let spring: varmass::model::ForceFunction =
+        Arc::new(|k: &varmass::model::Kinematics| Vec3::new(0.0, 0.0, -k.position_m.z));
+    let base = Particle::one_dimensional(1.0, 0.0, 1.0)
+        .force(Force::Custom(spring))
+        .build()
+        .unwrap();
+    let probe = Augmented::new(base.clone(), vec![], vec![]).unwrap();
+    let x = slot(&probe, "x");
+    let crossing = |name: &str| {
+        ScenarioEvent::new(
+            name,
+            EventTrigger::Zero {
+                function: function(x),
+                crossing: Crossing::Either,
+            },
+        )
+    };
+    let events = vec![crossing("limited").limit(2), crossing("every")];
+    let mut model = Augmented::new(base, vec![], events).unwrap();
+    let run = simulate(&mut model, &mut tight(), 10.0, &mut ()).unwrap();
+    let times = |name: &str| -> Vec<f64> {
+        run.events
+            .iter()
+            .filter(|e| e.name == name)
+            .map(|e| e.t)
+            .collect()
+    };
+    let limited = times("limited");
+    let every = times("every");
+    assert_eq!(limited.len(), 2);
+    assert_eq!(every.len(), 3, "{every:?}");
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    for (k, t) in every.iter().enumerate() {
+        assert!(rel(*t, half_pi * (2 * k + 1) as f64) < 1e-10, "{t}");
+    }
+    for (a, b) in limited.iter().zip(&every) {
+        assert!(rel(*a, *b) < 1e-10);
+    }
 }

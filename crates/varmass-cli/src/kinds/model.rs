@@ -376,6 +376,7 @@ impl<M: Model + Clone> ModelRunner<M> {
                     name: e.name.clone(),
                     trigger,
                     actions,
+                    limit: e.limit,
                 }
             })
             .collect();

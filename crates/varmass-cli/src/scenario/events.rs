@@ -22,6 +22,7 @@
 //! after = "apogee"         # or a delay after another event (default 0 s)
 //! delay = 1.5
 //! actions = [{ enable_force = "chute" }, { set = { vx = "0" } }]
+//! limit = 1                # fires at most once (any event of a model kind)
 //!
 //! [diagnostics]
 //! energy = { formula = "0.5 * v^2 + 0.5 * k * x^2", unit = "J/kg" }
@@ -52,6 +53,7 @@ pub const MODEL_EVENT_KEYS: &[&str] = &[
     "after",
     "delay",
     "actions",
+    "limit",
 ];
 
 /// The verbs of an action table, each with what it takes.
@@ -135,11 +137,24 @@ pub fn read_events(
             (Some(context), Some(node)) => read_actions(&node, namespace, context)?,
             _ => Vec::new(),
         };
+        let limit = match table.get("limit") {
+            Some(n) => {
+                let v = n.number()?;
+                if !(v >= 1.0 && v <= f64::from(u32::MAX) && v.fract() == 0.0) {
+                    return Err(n
+                        .error(format!("`limit` is {v}"))
+                        .expected("a whole number of firings, at least 1"));
+                }
+                Some(v as u32)
+            }
+            None => None,
+        };
         events.push(UserEvent {
             name: name.to_string(),
             trigger,
             terminal,
             actions: event_actions,
+            limit,
         });
     }
     // `after` names an event of the model or of the scenario.

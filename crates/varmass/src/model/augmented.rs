@@ -131,6 +131,34 @@ pub struct ScenarioEvent {
     pub trigger: Trigger,
     /// What it does, in order (none: it is only recorded).
     pub actions: Vec<Action>,
+    /// At most this many firings in a run (`None`: no limit). A limited
+    /// event is terminal for the integrator, so that the count holds
+    /// within a phase too.
+    pub limit: Option<u32>,
+}
+
+impl ScenarioEvent {
+    /// An event without actions or limit.
+    pub fn new(name: &str, trigger: Trigger) -> Self {
+        Self {
+            name: name.to_string(),
+            trigger,
+            actions: Vec::new(),
+            limit: None,
+        }
+    }
+
+    /// With these actions.
+    pub fn actions(mut self, actions: Vec<Action>) -> Self {
+        self.actions = actions;
+        self
+    }
+
+    /// Fires at most `count` times.
+    pub fn limit(mut self, count: u32) -> Self {
+        self.limit = Some(count);
+        self
+    }
 }
 
 /// An action that ran.
@@ -157,6 +185,7 @@ struct Entry {
     trigger: Trigger,
     actions: Vec<Resolved>,
     stops: bool,
+    limit: Option<u32>,
 }
 
 /// A [`Model`] with integrals, scenario events and actions (see the module
@@ -178,6 +207,11 @@ pub struct Augmented<M> {
     followers: Vec<Vec<usize>>,
     /// Per scenario event: fired (time events fire once).
     fired: Vec<bool>,
+    /// Per scenario event: how many times it fired in this run.
+    counts: Vec<u32>,
+    /// Per scenario event: an extremum found at a phase boundary (the rate
+    /// changed sign across a transition), due now.
+    due: Vec<bool>,
     /// Per scenario event: when it is due (`After`), s; infinite when not armed.
     armed_s: Vec<f64>,
     log: Vec<ActionRecord>,
@@ -293,6 +327,7 @@ impl<M: Model> Augmented<M> {
                 trigger: event.trigger.clone(),
                 stops: actions.iter().any(|a| matches!(a, Resolved::Stop)),
                 actions,
+                limit: event.limit,
             });
         }
         let all_names: Vec<String> = model_events
@@ -323,6 +358,8 @@ impl<M: Model> Augmented<M> {
             integrands_read_quantities,
             followers,
             fired: vec![false; count],
+            counts: vec![0; count],
+            due: vec![false; count],
             armed_s: vec![f64::INFINITY; count],
             log: Vec::new(),
             failure: None,

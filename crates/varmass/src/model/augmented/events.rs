@@ -24,7 +24,50 @@ const FLAT: f64 = 1e-9;
 impl<M: Model> Augmented<M> {
     fn terminal(&self, j: usize) -> bool {
         let entry = &self.events[j];
-        entry.stops || !entry.actions.is_empty() || !self.followers[self.first() + j].is_empty()
+        entry.stops
+            || !entry.actions.is_empty()
+            || entry.limit.is_some()
+            || !self.followers[self.first() + j].is_empty()
+    }
+
+    /// Whether scenario event j has fired as often as it may.
+    fn spent(&self, j: usize) -> bool {
+        self.events[j].limit.is_some_and(|n| self.counts[j] >= n)
+    }
+
+    /// The rates of the extremum events at (t, y), for the model as it is
+    /// now (None for the other events and the spent ones).
+    fn extremum_rates(&mut self, t: f64, y: &DynState) -> Vec<Option<f64>> {
+        (0..self.events.len())
+            .map(|j| {
+                let live =
+                    matches!(self.events[j].trigger, Trigger::Extremum { .. }) && !self.spent(j);
+                live.then(|| self.rate_of(j, t, y))
+            })
+            .collect()
+    }
+
+    /// Marks the extremum events whose rate changed sign across a change
+    /// of the model at t (a kink of Q at a transition: the maximum of the
+    /// speed at burnout), so that they fire there.
+    fn mark_boundary_extrema(&mut self, before: &[Option<f64>], t: f64, y: &DynState) {
+        let after = self.extremum_rates(t, y);
+        for (j, (left, right)) in before.iter().zip(&after).enumerate() {
+            let (Some(left), Some(right)) = (left, right) else {
+                continue;
+            };
+            let Trigger::Extremum { extremum, .. } = self.events[j].trigger else {
+                continue;
+            };
+            let found = match extremum {
+                Extremum::Maximum => *left > 0.0 && *right <= 0.0,
+                Extremum::Minimum => *left < 0.0 && *right >= 0.0,
+                Extremum::Either => left.signum() != right.signum(),
+            };
+            if found {
+                self.due[j] = true;
+            }
+        }
     }
 
     fn spec_of(&self, j: usize) -> EventSpec {
@@ -94,7 +137,9 @@ impl<M: Model> Augmented<M> {
         for k in 0..self.followers[index].len() {
             let j = self.followers[index][k];
             if let Trigger::After { delay_s, .. } = self.events[j].trigger {
-                self.armed_s[j] = t + delay_s;
+                if !self.spent(j) {
+                    self.armed_s[j] = t + delay_s;
+                }
             }
         }
     }
@@ -132,6 +177,25 @@ impl<M: Model> Augmented<M> {
                 }
                 Resolved::Stop => self.record(&name, t, "stop the run".to_string()),
             }
+        }
+    }
+
+    /// The change of system event `index` at t: the model's own change or
+    /// the scenario event's actions; then the events that follow it are
+    /// armed.
+    fn apply_change(&mut self, index: usize, t: f64, y: &mut DynState) {
+        if index < self.first() {
+            if self.model.event_action(index) != EventAction::Record {
+                let mut sub = self.model_state(y);
+                self.model.apply(index, t, &mut sub);
+                y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+            }
+            self.arm_followers(index, t);
+            return;
+        }
+        if let Some(j) = self.scenario(index) {
+            self.run_actions(j, t, y);
+            self.arm_followers(index, t);
         }
     }
 
@@ -200,6 +264,9 @@ impl<M: Model> OdeSystem for Augmented<M> {
         let Some(j) = self.scenario(index) else {
             return 1.0;
         };
+        if self.spent(j) {
+            return 1.0;
+        }
         match &self.events[j].trigger {
             Trigger::Zero { function, .. } => {
                 let function = function.clone();
@@ -255,24 +322,23 @@ impl<M: Model> Model for Augmented<M> {
     }
 
     fn apply(&mut self, index: usize, t: f64, y: &mut DynState) {
-        if index < self.first() {
-            if self.model.event_action(index) != EventAction::Record {
-                let mut sub = self.model_state(y);
-                self.model.apply(index, t, &mut sub);
-                y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
-            }
-            self.arm_followers(index, t);
-            return;
+        let extrema = self
+            .events
+            .iter()
+            .any(|e| matches!(e.trigger, Trigger::Extremum { .. }));
+        if !extrema {
+            return self.apply_change(index, t, y);
         }
-        if let Some(j) = self.scenario(index) {
-            self.run_actions(j, t, y);
-            self.arm_followers(index, t);
-        }
+        let before = self.extremum_rates(t, y);
+        self.apply_change(index, t, y);
+        self.mark_boundary_extrema(&before, t, y);
     }
 
     fn reset(&mut self) {
         self.model.reset();
         self.fired.fill(false);
+        self.counts.fill(0);
+        self.due.fill(false);
         self.armed_s.fill(f64::INFINITY);
         self.log.clear();
         self.failure = None;
@@ -289,6 +355,8 @@ impl<M: Model> Model for Augmented<M> {
         let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
         (0..self.events.len())
             .find(|&j| match &self.events[j].trigger {
+                _ if self.spent(j) => false,
+                _ if self.due[j] => true,
                 Trigger::Time { time_s } => {
                     !self.fired[j] && at(*time_s) && *time_s >= self.start_time_s
                 }
@@ -305,6 +373,8 @@ impl<M: Model> Model for Augmented<M> {
         }
         if let Some(j) = self.scenario(index) {
             self.fired[j] = true;
+            self.due[j] = false;
+            self.counts[j] = self.counts[j].saturating_add(1);
             if matches!(self.events[j].trigger, Trigger::After { .. }) {
                 self.armed_s[j] = f64::INFINITY;
             }
