@@ -7,7 +7,9 @@
 //! valgrind --tool=callgrind target/release/examples/solve_loop model-a 1000
 //! ```
 //! Scenarios: `a` (the plain (x, v, m) ODE), `b` (the plain ODE), `model-a`
-//! and `model-b` (through `varmass::model::simulate`, as `varmass run`).
+//! and `model-b` (through `varmass::model::simulate`), `augmented-a` and
+//! `augmented-b` (the same inside `model::Augmented`, as `varmass run`
+//! holds a model).
 
 #[path = "../benches/common/scenarios.rs"]
 mod scenarios;
@@ -18,7 +20,7 @@ mod model;
 use std::hint::black_box;
 
 use varmass::integrate::{DynState, Method, Options, Solver};
-use varmass::model::simulate;
+use varmass::model::{simulate, Augmented};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -26,7 +28,7 @@ fn main() {
         (Some(w), Some(Ok(n))) => (w.as_str(), n),
         (Some(w), None) => (w.as_str(), 1000),
         _ => {
-            eprintln!("usage: solve_loop a|b|model-a|model-b [repeats]");
+            eprintln!("usage: solve_loop a|b|model-a|model-b|augmented-a|augmented-b [repeats]");
             std::process::exit(2);
         }
     };
@@ -60,8 +62,27 @@ fn main() {
                 evals = run.stats.rhs_evals;
             }
         }
+        "augmented-a" | "augmented-b" => {
+            // The command line's path: the model inside an `Augmented`
+            // without additions, as `varmass run` and `bench` hold it.
+            let (system, tolerance, t_end) = if which == "augmented-a" {
+                (model::model_a(), scenarios::A_TOLERANCE, 1000.0)
+            } else {
+                (model::model_b(), scenarios::B_TOLERANCE, 5000.0)
+            };
+            let mut system = Augmented::new(system, Vec::new(), Vec::new()).expect("augments");
+            let options = Options::new(Method::Dop853, tolerance, tolerance);
+            let mut solver = Solver::<DynState>::new(options).expect("valid options");
+            for _ in 0..repeats {
+                let run = simulate(black_box(&mut system), &mut solver, t_end, &mut ())
+                    .expect("the model solves");
+                evals = run.stats.rhs_evals;
+            }
+        }
         other => {
-            eprintln!("unknown scenario {other}: a, b, model-a or model-b");
+            eprintln!(
+                "unknown scenario {other}: a, b, model-a, model-b, augmented-a or augmented-b"
+            );
             std::process::exit(2);
         }
     }

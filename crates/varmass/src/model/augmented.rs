@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 use super::error::ModelError;
 use super::simulation::{Model, ModelAction, QuantitySpec};
-use crate::integrate::{Crossing, DynState, State, DYN_CAPACITY};
+use crate::integrate::{Crossing, DynState, EventSpec, State, DYN_CAPACITY};
 
 mod events;
 
@@ -216,6 +216,8 @@ pub struct Augmented<M> {
     armed_s: Vec<f64>,
     log: Vec<ActionRecord>,
     failure: Option<(f64, String)>,
+    /// The events' specifications for the current phase.
+    specs: Vec<EventSpec>,
     start_time_s: f64,
 }
 
@@ -349,7 +351,7 @@ impl<M: Model> Augmented<M> {
         let (t0, _) = model.initial();
         let count = entries.len();
         let integrands_read_quantities = integrals.iter().any(|i| i.integrand.reads_quantities());
-        Ok(Self {
+        let mut augmented = Self {
             values: vec![0.0; 1 + n + integrals.len() + quantity_names.len()],
             n,
             integrals,
@@ -363,9 +365,12 @@ impl<M: Model> Augmented<M> {
             armed_s: vec![f64::INFINITY; count],
             log: Vec::new(),
             failure: None,
+            specs: Vec::new(),
             start_time_s: t0,
             model,
-        })
+        };
+        augmented.refresh_specs();
+        Ok(augmented)
     }
 
     /// The model inside.

@@ -75,6 +75,8 @@ pub struct ParticleSystem {
     /// The factor each force is multiplied by now (1 unless an action
     /// changed it; 0 when off).
     force_factor: Vec<f64>,
+    /// Whether some factor is not 1 (the right-hand side then applies them).
+    forces_scaled: bool,
 }
 
 impl ParticleSystem {
@@ -170,6 +172,7 @@ impl ParticleSystem {
         let force_labels = config.force_labels();
         let mut system = Self {
             force_factor: vec![1.0; force_labels.len()],
+            forces_scaled: false,
             force_labels,
             fired,
             predicted_end_s: vec![None; n],
@@ -354,14 +357,23 @@ impl ParticleSystem {
     /// The right-hand side for D position components (1 or 3): the state
     /// is [position (D), velocity (D), m, transferred (n), impulse (D)?].
     #[inline(always)]
-    fn rhs_in<const D: usize>(&self, t: f64, y: &DynState, dydt: &mut DynState) {
+    fn rhs_in<const D: usize, const SCALED: bool>(
+        &self,
+        t: f64,
+        y: &DynState,
+        dydt: &mut DynState,
+    ) {
         let kin = Self::kinematics_in::<D>(t, y);
         let mut force = Vec3::zeros();
-        for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
-            if factor == 1.0 {
+        if SCALED {
+            for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+                if factor != 0.0 {
+                    force += f.force_n(&kin) * factor;
+                }
+            }
+        } else {
+            for f in &self.config.forces {
                 force += f.force_n(&kin);
-            } else if factor != 0.0 {
-                force += f.force_n(&kin) * factor;
             }
         }
         let track = self.impulse.is_some();
@@ -489,20 +501,31 @@ impl OdeSystem for ParticleSystem {
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
         // One body per dimension, so that the state's indices are constants.
         if self.d == 1 {
-            self.rhs_in::<1>(t, y, dydt);
+            if self.forces_scaled {
+                self.rhs_in::<1, true>(t, y, dydt);
+            } else {
+                self.rhs_in::<1, false>(t, y, dydt);
+            }
         } else {
-            self.rhs_in::<3>(t, y, dydt);
+            if self.forces_scaled {
+                self.rhs_in::<3, true>(t, y, dydt);
+            } else {
+                self.rhs_in::<3, false>(t, y, dydt);
+            }
         }
     }
 
+    #[inline]
     fn event_count(&self) -> usize {
         self.events.len()
     }
 
+    #[inline]
     fn event_spec(&self, index: usize) -> EventSpec {
         self.specs[index]
     }
 
+    #[inline]
     fn event_value(&mut self, index: usize, t: f64, y: &DynState) -> f64 {
         let s = y.as_slice();
         match self.events[index].role {
@@ -640,6 +663,7 @@ impl Model for ParticleSystem {
                 1.0
             };
         }
+        self.forces_scaled = self.force_factor.iter().any(|f| *f != 1.0);
         let t0 = self.config.start_time_s;
         for (k, s) in self.config.streams.iter().enumerate() {
             self.active[k] = s.starts_active;

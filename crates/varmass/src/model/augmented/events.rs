@@ -30,6 +30,31 @@ impl<M: Model> Augmented<M> {
             || !self.followers[self.first() + j].is_empty()
     }
 
+    /// Event `index`'s specification now.
+    fn spec_now(&self, index: usize) -> EventSpec {
+        if index < self.first() {
+            let spec = self.model.event_spec(index);
+            return EventSpec {
+                terminal: spec.terminal || !self.followers[index].is_empty(),
+                ..spec
+            };
+        }
+        match self.scenario(index) {
+            Some(j) => self.spec_of(j),
+            None => EventSpec::time(f64::INFINITY, true),
+        }
+    }
+
+    /// Brings the kept specifications up to date.
+    pub(super) fn refresh_specs(&mut self) {
+        let count = self.first() + self.events.len();
+        self.specs
+            .resize(count, EventSpec::time(f64::INFINITY, false));
+        for index in 0..count {
+            self.specs[index] = self.spec_now(index);
+        }
+    }
+
     /// Whether scenario event j has fired as often as it may.
     fn spent(&self, j: usize) -> bool {
         self.events[j].limit.is_some_and(|n| self.counts[j] >= n)
@@ -186,9 +211,13 @@ impl<M: Model> Augmented<M> {
     fn apply_change(&mut self, index: usize, t: f64, y: &mut DynState) {
         if index < self.first() {
             if self.model.event_action(index) != EventAction::Record {
-                let mut sub = self.model_state(y);
-                self.model.apply(index, t, &mut sub);
-                y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+                if self.integrals.is_empty() {
+                    self.model.apply(index, t, y);
+                } else {
+                    let mut sub = self.model_state(y);
+                    self.model.apply(index, t, &mut sub);
+                    y.as_mut_slice()[..self.n].copy_from_slice(sub.as_slice());
+                }
             }
             self.arm_followers(index, t);
             return;
@@ -222,7 +251,7 @@ impl<M: Model> OdeSystem for Augmented<M> {
     type State = DynState;
 
     /// The model's right-hand side, then I' = f for each integral (V.5).
-    #[inline]
+    #[inline(always)]
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
         if self.integrals.is_empty() {
             self.model.rhs(t, y, dydt);
@@ -240,24 +269,27 @@ impl<M: Model> OdeSystem for Augmented<M> {
         }
     }
 
+    /// The model's events and the scenario's. (The stop after a failed
+    /// action, index `event_count()`, is never seen by the integrator: an
+    /// action fails between phases, and the driver finds the stop pending.)
+    #[inline]
     fn event_count(&self) -> usize {
-        self.first() + self.events.len() + 1
+        self.first() + self.events.len()
     }
 
+    /// The specifications kept by [`Model::prepare`] (the integrator reads
+    /// them at every step; they change only between phases).
+    #[inline]
     fn event_spec(&self, index: usize) -> EventSpec {
-        if index < self.first() {
-            let mut spec = self.model.event_spec(index);
-            spec.terminal |= !self.followers[index].is_empty();
-            return spec;
-        }
-        match self.scenario(index) {
-            Some(j) => self.spec_of(j),
-            None => EventSpec::time(self.failure.as_ref().map_or(f64::INFINITY, |f| f.0), true),
-        }
+        self.specs[index]
     }
 
+    #[inline(always)]
     fn event_value(&mut self, index: usize, t: f64, y: &DynState) -> f64 {
         if index < self.first() {
+            if self.integrals.is_empty() {
+                return self.model.event_value(index, t, y);
+            }
             let sub = self.model_state(y);
             return self.model.event_value(index, t, &sub);
         }
@@ -327,11 +359,13 @@ impl<M: Model> Model for Augmented<M> {
             .iter()
             .any(|e| matches!(e.trigger, Trigger::Extremum { .. }));
         if !extrema {
-            return self.apply_change(index, t, y);
+            self.apply_change(index, t, y);
+            return self.refresh_specs();
         }
         let before = self.extremum_rates(t, y);
         self.apply_change(index, t, y);
         self.mark_boundary_extrema(&before, t, y);
+        self.refresh_specs();
     }
 
     fn reset(&mut self) {
@@ -348,8 +382,12 @@ impl<M: Model> Model for Augmented<M> {
         if self.failure.is_some() {
             return Some(self.failure_index());
         }
-        let sub = self.model_state(y);
-        if let Some(i) = self.model.pending(t, &sub) {
+        let pending = if self.integrals.is_empty() {
+            self.model.pending(t, y)
+        } else {
+            self.model.pending(t, &self.model_state(y))
+        };
+        if let Some(i) = pending {
             return Some(i);
         }
         let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
@@ -381,9 +419,16 @@ impl<M: Model> Model for Augmented<M> {
         }
     }
 
+    /// Readies the model for a solve from (t, y) and keeps the events'
+    /// specifications for it.
     fn prepare(&mut self, t: f64, y: &DynState) {
-        let sub = self.model_state(y);
-        self.model.prepare(t, &sub);
+        if self.integrals.is_empty() {
+            self.model.prepare(t, y);
+        } else {
+            let sub = self.model_state(y);
+            self.model.prepare(t, &sub);
+        }
+        self.refresh_specs();
     }
 
     fn state_names(&self) -> Vec<String> {

@@ -230,6 +230,7 @@ impl ParticleSystem {
             ModelAction::SetForceFactor { name, factor } => {
                 let i = self.force_named(name)?;
                 self.force_factor[i] = *factor;
+                self.forces_scaled = self.force_factor.iter().any(|f| *f != 1.0);
             }
             ModelAction::DropMass { mass_kg } => {
                 let left = y[self.mass] - mass_kg;
