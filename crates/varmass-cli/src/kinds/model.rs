@@ -10,7 +10,7 @@
 //! which holds the model, its solver and its events' scope from run to run,
 //! so that a repeated run (`varmass bench`) allocates only for what it
 //! reports (measured: 7 allocations per run of scenario A, against 26 with
-//! a copied model and a new solver each time; `issue_4_particle_allocation`).
+//! a copied model and a new solver each time; `tests/suite/particle_run_allocation.rs`).
 
 use varmass::integrate::{DynState, EventSpec, OdeSystem, Solver, State};
 use varmass::model::{simulate, EventAction, Model, RunStop};

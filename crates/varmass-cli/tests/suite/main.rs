@@ -1,0 +1,35 @@
+//! The command line's integration tests, in one test binary (one link
+//! instead of one per file): each module checks one thing, and is named
+//! after it. `common` runs the built `varmass` binary and holds the shared
+//! helpers; `counting` is the counting allocator the allocation tests read;
+//! it is this binary's global allocator, and it counts per thread, so that
+//! tests running in parallel do not see each other's allocations.
+//!
+//! One module: `cargo test --release -p varmass-cli --test suite output_folder_safety`.
+
+mod common;
+mod counting;
+
+#[global_allocator]
+static GLOBAL: counting::Counting = counting::Counting;
+
+mod bad_input_positions;
+mod command_happy_paths;
+mod drum_kind;
+mod error_key_positions;
+mod event_names;
+mod formula_and_ode_allocation;
+mod interrupted_runs;
+mod message_wording;
+mod model_bridge;
+mod output_folder_safety;
+mod particle_bad_input;
+mod particle_examples;
+mod particle_options;
+mod particle_run_allocation;
+mod plot_list_limits;
+mod rigid_and_drum_allocation;
+mod rigid_body_bad_input;
+mod rigid_body_kind;
+mod run_reports;
+mod stdout_errors;

@@ -1,0 +1,32 @@
+//! The library's integration tests, in one test binary (one link instead of
+//! one per file): each module checks one thing, and is named after it.
+//! `counting` is the counting allocator the allocation tests read; it is
+//! this binary's global allocator, and it counts per thread, so that tests
+//! running in parallel do not see each other's allocations.
+//!
+//! One module: `cargo test --release -p varmass --test suite event_location`.
+
+mod counting;
+
+#[global_allocator]
+static ALLOCATOR: counting::Counting = counting::Counting;
+
+mod arenstorf_orbit;
+mod closed_form_burnout;
+mod convergence_orders;
+mod drum_rope;
+mod engine_edge_cases;
+mod event_location;
+mod meshcherskiy_particle;
+mod output_sampling;
+mod phase_driver_edge_cases;
+mod rigid_body_closed_forms;
+mod rigid_body_exit_models;
+mod rigid_body_forces;
+mod scenarios_as_plain_odes;
+mod scenarios_through_the_general_model;
+mod simultaneous_terminal_events;
+mod step_loop_allocation;
+mod stream_laws;
+mod trajectories_against_closed_forms;
+mod typed_failures;
