@@ -5,10 +5,11 @@
 # and with the default plot. Peak RSS is /usr/bin/time's "Maximum resident set size" (%M, KiB).
 # Scenario files and outputs go to /tmp/varmass_memory (outputs deleted after each run).
 #   CARGO_TARGET_DIR=... bench/run_memory.sh [largest exponent = 7]   > bench/results/memory.txt
+# (after `cargo build --profile dist -p varmass-cli`: it runs target/dist/varmass).
 set -eu
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 TOP=${1:-7}
-BIN=${CARGO_TARGET_DIR:-$REPO/target}/release/varmass
+BIN=${CARGO_TARGET_DIR:-$REPO/target}/dist/varmass
 DIR=/tmp/varmass_memory
 mkdir -p "$DIR"
 echo "# varmass binary $BIN, HEAD $(git -C "$REPO" rev-parse --short HEAD) (check the binary was built from it), load $(cut -d' ' -f1-3 /proc/loadavg)"

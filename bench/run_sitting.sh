@@ -11,10 +11,10 @@ REPO=$(cd "$(dirname "$0")/.." && pwd)
 SHARED=${SHARED:-$REPO/../shared/bench}
 WORK=${WORK:-/tmp/native}
 VENV=${VENV:-/tmp/peers}
-T=${CARGO_TARGET_DIR:-$REPO/target}/release
+T=${CARGO_TARGET_DIR:-$REPO/target}/dist
 cd "$REPO"
-cargo build --release -p varmass --example peer_timing
-cargo build --release -p varmass-cli
+cargo build --profile dist -p varmass --example peer_timing
+cargo build --profile dist -p varmass-cli
 R=$REPO/bench/results/$(git rev-parse --short HEAD)
 mkdir -p "$R"
 load() { cut -d' ' -f1-3 /proc/loadavg; }

@@ -7,8 +7,8 @@ set -eu
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 TRIES=${1:-5}
 cd "$REPO"
-cargo build --release -p varmass --example peer_timing
-BIN=${CARGO_TARGET_DIR:-$REPO/target}/release/examples/peer_timing
+cargo build --profile dist -p varmass --example peer_timing
+BIN=${CARGO_TARGET_DIR:-$REPO/target}/dist/examples/peer_timing
 for i in $(seq 1 "$TRIES"); do
   echo "== throughput try $i (load $(cut -d' ' -f1-3 /proc/loadavg))"
   "$BIN" --only throughput > "bench/results/throughput_try$i.json"

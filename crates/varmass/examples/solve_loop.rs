@@ -3,8 +3,8 @@
 //! instruction counts (unlike seconds) repeat exactly from run to run.
 //!
 //! ```text
-//! cargo build --release -p varmass --example solve_loop
-//! valgrind --tool=callgrind target/release/examples/solve_loop model-a 1000
+//! cargo build --profile dist -p varmass --example solve_loop
+//! valgrind --tool=callgrind target/dist/examples/solve_loop model-a 1000
 //! ```
 //! Scenarios: `a` (the plain (x, v, m) ODE), `b` (the plain ODE), `model-a`
 //! and `model-b` (through `varmass::model::simulate`, as `varmass run`).

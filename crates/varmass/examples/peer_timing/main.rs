@@ -23,7 +23,7 @@
 //! per solve. Prints one JSON object on stdout and a summary on stderr.
 //!
 //! ```text
-//! cargo run --release -p varmass --example peer_timing -- [--quick]
+//! cargo run --profile dist -p varmass --example peer_timing -- [--quick]
 //!     [--repeats-a 20000] [--repeats-b 5000] [--batches 7]
 //!     [--only a,b,rhs,sweep,throughput,model] [--throughput-solves 1000000] [--threads 2]
 //!     [--event-tolerance 1e-12] [--warmup-s 0.3]
