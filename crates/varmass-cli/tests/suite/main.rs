@@ -32,4 +32,5 @@ mod rigid_and_drum_allocation;
 mod rigid_body_bad_input;
 mod rigid_body_kind;
 mod run_reports;
+mod scenario_actions_and_integrals;
 mod stdout_errors;

@@ -3,9 +3,7 @@
 //! `enabled`, and the model's published quantities in formulas, against
 //! closed forms; and their bad input, refused at its place.
 
-mod common;
-
-use common::{example, place, refused_at, relative, scratch, varmass, varmass_in};
+use crate::common::{example, place, refused_at, relative, scratch, varmass, varmass_in};
 use serde_json::Value;
 
 fn run_json_text(tag: &str, text: &str) -> Value {
