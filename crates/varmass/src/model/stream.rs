@@ -134,11 +134,15 @@ impl Table {
 #[derive(Clone)]
 pub enum RateLaw {
     /// q = `rate_kg_s` for 0 <= τ <= `duration_s`, then the stream ends
-    /// exactly at τ = `duration_s` (a time event).
+    /// exactly at τ = `duration_s` (a time event). With `duration_s =
+    /// f64::INFINITY` ([`RateLaw::constant`]) the law has no end of its own:
+    /// the stream runs until its reservoir (or, on a rigid body, its
+    /// element) is empty or full, or for ever when nothing bounds it (an
+    /// absorbed stream without a reservoir).
     Constant {
         /// The rate, kg/s.
         rate_kg_s: f64,
-        /// How long it lasts, s.
+        /// How long it lasts, s (`f64::INFINITY`: until stopped).
         duration_s: f64,
     },
     /// q = alpha · m, with m the body's current mass: alone, it is the
@@ -204,6 +208,15 @@ impl fmt::Debug for RateLaw {
 }
 
 impl RateLaw {
+    /// A constant rate with no end of its own (`duration_s = f64::INFINITY`):
+    /// the stream runs until its reservoir or element stops it.
+    pub fn constant(rate_kg_s: f64) -> Self {
+        Self::Constant {
+            rate_kg_s,
+            duration_s: f64::INFINITY,
+        }
+    }
+
     /// The rate q >= 0, kg/s, at stream time `tau_s` and body kinematics `k`.
     #[inline]
     pub fn rate_kg_s(&self, tau_s: f64, k: &Kinematics) -> f64 {
@@ -269,6 +282,9 @@ impl RateLaw {
                 duration_s,
             } => {
                 non_negative(format!("{p}.rate_kg_s"), *rate_kg_s)?;
+                if *duration_s == f64::INFINITY {
+                    return Ok(());
+                }
                 non_negative(format!("{p}.duration_s"), *duration_s)
             }
             RateLaw::Exponential { alpha_per_s } => {
@@ -319,7 +335,7 @@ impl RateLaw {
     /// known time (constant rate: its duration; tables: their last time).
     pub fn end_time_s(&self) -> Option<f64> {
         match self {
-            Self::Constant { duration_s, .. } => Some(*duration_s),
+            Self::Constant { duration_s, .. } => duration_s.is_finite().then_some(*duration_s),
             Self::RateTable(table) | Self::MassTable(table) => Some(table.last_time_s()),
             Self::Thrust { thrust_n, .. } => Some(thrust_n.last_time_s()),
             _ => None,
@@ -333,7 +349,13 @@ impl RateLaw {
             Self::Constant {
                 rate_kg_s,
                 duration_s,
-            } => Some(rate_kg_s * duration_s),
+            } => {
+                if duration_s.is_finite() {
+                    Some(rate_kg_s * duration_s)
+                } else {
+                    (*rate_kg_s == 0.0).then_some(0.0)
+                }
+            }
             Self::RateTable(table) => Some(table.integral()),
             Self::MassTable(table) => Some(table.values[table.values.len() - 1] - table.values[0]),
             Self::Thrust {

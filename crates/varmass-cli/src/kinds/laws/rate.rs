@@ -61,8 +61,8 @@ pub const RATE_LAWS: &[(&str, &[&str])] = &[
 
 /// A stream's `rate`: a formula (string or number) of `namespace` in kg/s,
 /// or a table `{ law = "...", ... }`:
-/// - `constant`: `rate` (kg/s) for `duration` (s; optional when the stream
-///   has a reservoir: it then lasts until the reservoir is empty);
+/// - `constant`: `rate` (kg/s) for `duration` (s; without one it lasts
+///   until the stream's reservoir is empty, or for ever without one);
 /// - `exponential`: `alpha` (1/s): q = alpha m (8.37);
 /// - `rate_table`: `times` (s), `rates` (kg/s), zero after the last time;
 /// - `mass_table`: `times` (s), `masses` (kg moved so far, from 0, never
@@ -99,14 +99,14 @@ pub fn read_rate(
         "constant" => {
             let rate_node = table.required("rate", "<kg/s>")?;
             let rate_kg_s = non_negative_constant(&rate_node, context)?;
+            // Without a duration the law lasts until its stream is stopped:
+            // a reservoir's emptying is then a time known in closed form; with
+            // none (an absorbed stream, or a rigid body's element that several
+            // streams share) the law has no end of its own.
             let duration_s = match (table.get("duration"), reservoir_kg) {
                 (Some(d), _) => non_negative_constant(&d, context)?,
                 (None, Some(r)) if rate_kg_s > 0.0 => r / rate_kg_s,
-                (None, _) => {
-                    return Err(table
-                        .error("a constant rate needs a `duration` (or a `reservoir` on its stream, and a positive rate)")
-                        .expected("`duration = <s>`"))
-                }
+                (None, _) => f64::INFINITY,
             };
             RateLaw::Constant {
                 rate_kg_s,

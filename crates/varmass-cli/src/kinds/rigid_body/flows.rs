@@ -109,21 +109,12 @@ pub fn read_streams(
                 .expected("a [[rigid_body.elements]] entry"));
         }
         let element = element_node.choice(&element_names)?;
-        let el = body
-            .elements
-            .iter()
-            .find(|e| e.name == element)
-            .ok_or_else(|| element_node.error("no such element"))?;
-        let room = match kind {
-            StreamKind::Expel => el.mass_kg,
-            StreamKind::Absorb => el.capacity_kg - el.mass_kg,
-        };
         let rate_node = table.required(
             "rate",
             "{ law = \"constant\", rate = 0.2, duration = 10.0 }",
         )?;
         places.add(format!("{prefix}.rate"), rate_node.span.clone());
-        let rate = read_body_rate(&rate_node, context, names, room)?;
+        let rate = read_body_rate(&rate_node, context, names)?;
         let velocity_node = table.required("velocity", "{ relative = [0, 0, -300] }")?;
         places.add(format!("{prefix}.velocity"), velocity_node.span.clone());
         let point_m = match table.get("point") {
@@ -144,14 +135,10 @@ pub fn read_streams(
 }
 
 /// A stream's `rate`: the rigid body's `spin` law, any law of
-/// [`laws::read_rate`], or a formula of the body. `room` is what the
-/// element has to give (or take), for a constant rate without a duration.
-fn read_body_rate(
-    node: &Node<'_>,
-    context: &Context<'_>,
-    names: &BodyNames,
-    room_kg: f64,
-) -> Result<BodyRate> {
+/// [`laws::read_rate`], or a formula of the body. A constant rate without
+/// a duration has no end of its own: its element's emptying (or filling)
+/// stops it, whatever the other streams of that element do.
+fn read_body_rate(node: &Node<'_>, context: &Context<'_>, names: &BodyNames) -> Result<BodyRate> {
     if matches!(node.value, toml::de::DeValue::Table(_)) {
         if let Some(law_node) = node.open_table()?.get("law") {
             let mut all: Vec<&str> = laws::RATE_LAWS.iter().map(|(n, _)| *n).collect();
@@ -175,7 +162,7 @@ fn read_body_rate(
         }
     }
     Ok(
-        match laws::read_rate(node, context, &names.namespace, Some(room_kg))? {
+        match laws::read_rate(node, context, &names.namespace, None)? {
             RateSpec::Law(law) => BodyRate::Law(law),
             RateSpec::Formula(formula) => BodyRate::Custom(names.scalar(*formula)),
         },
