@@ -126,3 +126,87 @@ fn an_absorbed_constant_stream_without_reservoir_or_duration_is_unlimited() {
     assert!(relative(state(last, "v"), 10.0 / 6.0) < 1e-9);
     assert!(s["events"].as_array().unwrap().is_empty(), "{s}");
 }
+
+/// A particle of 0.6 kg with a dry mass of 1e-12 kg and a stream that
+/// expels everything above it, `reservoir` (REPLACED) the difference as a
+/// formula: the budget is met up to round-off (it leaves 9.99978e-13 kg).
+const TINY_DRY: &str = r#"[scenario]
+kind = "particle"
+
+[particle]
+mass = 0.6
+dry_mass = 1e-12
+t_end = 10.0
+stop_on = ["burnout"]
+
+[[particle.streams]]
+name = "jet"
+kind = "expel"
+rate = RATE
+velocity = { relative = -100.0 }
+reservoir = RESERVOIR
+"#;
+
+fn tiny_dry(rate: &str, reservoir: &str) -> String {
+    TINY_DRY
+        .replace("RATE", rate)
+        .replace("RESERVOIR", reservoir)
+}
+
+#[test]
+fn a_dry_mass_budget_met_up_to_round_off_is_accepted() {
+    let text = tiny_dry("{ law = \"constant\", rate = 0.1 }", "\"0.6 - 1e-12\"");
+    let s = summary("tiny-dry", &text);
+    let burnout = event(&s, "burnout");
+    assert!(relative(burnout["t"].as_f64().unwrap(), 6.0) < 1e-9);
+    // The mass ends at the dry mass, up to the budget's round-off.
+    assert!((state(&s["final"], "m") - 1e-12).abs() < 1e-15, "{s}");
+}
+
+#[test]
+fn a_thrust_curve_that_burns_the_reservoir_up_to_round_off_is_accepted() {
+    // T / c = (0.6 - 1e-12) kg/s for 1 s: the reservoir, up to round-off.
+    let rate = "{ law = \"thrust\", times = [0.0, 1.0], thrust = [\"(0.6 - 1e-12) * 2000\", \"(0.6 - 1e-12) * 2000\"], exhaust_speed = 2000.0 }";
+    let s = summary("tiny-dry-thrust", &tiny_dry(rate, "\"0.6 - 1e-12\""));
+    assert!(relative(event(&s, "burnout")["t"].as_f64().unwrap(), 1.0) < 1e-9);
+}
+
+#[test]
+fn a_dry_mass_budget_refusal_shows_how_far_below_the_dry_mass_it_goes() {
+    // 2e-13 kg too much: refused, and the message shows the shortfall.
+    let text = tiny_dry("{ law = \"constant\", rate = 0.1 }", "\"0.6 - 8e-13\"");
+    refused(&text, "\"0.6 - 8e-13\"", &["1.9995", "e-13 kg below the dry mass"]);
+}
+
+#[test]
+fn a_thrust_curve_burning_more_than_its_propellant_is_refused_with_the_matching_exhaust_speed() {
+    // 25 kN for 60 s is 1.5e6 N s: with c = 2000 m/s it burns 750 kg, more
+    // than the 600 kg of propellant; c = 1.5e6 / 600 = 2500 m/s matches.
+    let text = r#"[scenario]
+kind = "rocket"
+
+[rocket]
+t_end = 100.0
+
+[[rocket.stages]]
+dry_mass = 400.0
+propellant = 600.0
+exhaust_speed = 2000.0
+burn = { law = "thrust", times = [0.0, 60.0], thrust = [25000.0, 25000.0] }
+"#;
+    refused(
+        text,
+        "{ law = \"thrust\"",
+        &["1500000 N s", "an exhaust speed of 2500 m/s"],
+    );
+    // The particle's thrust law beside a reservoir too small for it.
+    let particle = tiny_dry(
+        "{ law = \"thrust\", times = [0.0, 1.0], thrust = [300.0, 300.0], exhaust_speed = 250.0 }",
+        "0.5",
+    );
+    refused(
+        &particle,
+        "{ law = \"thrust\"",
+        &["300 N s", "an exhaust speed of 600 m/s"],
+    );
+}

@@ -37,7 +37,9 @@ mod rate;
 pub use forces::{
     read_density, read_force, read_forces, ForceSpec, DENSITY_LAWS, FORCE_TYPES, MAX_FORCES,
 };
-pub use rate::{exhaust_speed, read_rate, RateSpec, EXHAUST_KEYS, RATE_LAWS};
+pub use rate::{
+    exhaust_speed, matching_exhaust_speed, read_rate, RateSpec, EXHAUST_KEYS, RATE_LAWS,
+};
 
 use std::ops::Range;
 

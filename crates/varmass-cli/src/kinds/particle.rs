@@ -41,7 +41,9 @@ pub use common::{
     WATCHES,
 };
 
-use varmass::model::{Dimension, MassStream, Particle, Separation, StreamKind, Trigger};
+use varmass::model::{
+    mass_round_off_kg, Dimension, MassStream, Particle, RateLaw, Separation, StreamKind, Trigger,
+};
 
 use crate::formula::{check_name, Namespace};
 use crate::kinds::laws::{self, RateSpec};
@@ -130,7 +132,7 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
         &namespace,
         dimension,
         &started,
-        mass_kg - dry_mass_kg,
+        (mass_kg, dry_mass_kg),
         &mut places,
     )?;
     let mut particle = motion.particle(mass_kg).dry_mass(dry_mass_kg);
@@ -177,15 +179,15 @@ fn started_streams<'a>(separations: &[Node<'a>]) -> Result<Vec<(String, Node<'a>
 }
 
 /// `[[particle.streams]]`. `started` are the streams some separation
-/// starts (they default to `starts_active = false`); `above_dry_kg` is the
-/// mass that expulsion may take away.
+/// starts (they default to `starts_active = false`); expulsion may take
+/// the mass down to the dry mass of `(mass_kg, dry_mass_kg)`.
 fn read_streams(
     node: Option<Node<'_>>,
     context: &Context<'_>,
     namespace: &Namespace,
     dimension: Dimension,
     started: &[(String, Node<'_>)],
-    above_dry_kg: f64,
+    (mass_kg, dry_mass_kg): (f64, f64),
     places: &mut Places,
 ) -> Result<Vec<MassStream>> {
     let Some(node) = node else {
@@ -200,6 +202,7 @@ fn read_streams(
             items.len()
         )));
     }
+    let above_dry_kg = mass_kg - dry_mass_kg;
     let mut streams: Vec<MassStream> = Vec::new();
     let mut expelled_kg = 0.0;
     for (k, item) in items.iter().enumerate() {
@@ -258,12 +261,18 @@ fn read_streams(
                     "an amount too large to represent (its rate times its duration overflows)"
                         .to_string()
                 };
-                return Err(rate_node
+                let error = rate_node
                     .error(format!(
                         "the rate law moves {moved}, more than the stream's reservoir of {} kg",
                         format_number(r)
                     ))
-                    .expected("a law that moves at most `reservoir` kg (or a larger reservoir)"));
+                    .expected("a law that moves at most `reservoir` kg (or a larger reservoir)");
+                return Err(match &spec {
+                    RateSpec::Law(RateLaw::Thrust { thrust_n, .. }) if r > 0.0 => {
+                        error.help(laws::matching_exhaust_speed(thrust_n.integral(), r))
+                    }
+                    _ => error,
+                });
             }
         }
         if kind == StreamKind::Expel {
@@ -280,13 +289,14 @@ fn read_streams(
                 }
             };
             expelled_kg += moved;
-            if expelled_kg > above_dry_kg * (1.0 + 1e-12) {
+            if expelled_kg - above_dry_kg > mass_round_off_kg(mass_kg + expelled_kg) {
                 let at = reservoir_node.as_ref().unwrap_or(&rate_node);
                 return Err(at
                     .error(format!(
-                        "the expelled streams take {} kg, but only {} kg lies above the dry mass: the mass would end below the dry mass",
+                        "the expelled streams take {} kg, but only {} kg lies above the dry mass: the mass would end {} kg below the dry mass",
                         format_number(expelled_kg),
-                        format_number(above_dry_kg)
+                        format_number(above_dry_kg),
+                        format_number(expelled_kg - above_dry_kg)
                     ))
                     .expected("expelled masses that add up to at most `mass - dry_mass`"));
             }
@@ -385,11 +395,14 @@ fn read_separations(
                 .expected("a mass in kg >= 0"));
         }
         left_kg -= drop_mass_kg;
-        if left_kg < particle.dry_mass_kg * (1.0 - 1e-12) {
+        // The mass, plus what the streams and separations take from it.
+        let budget_kg = particle.mass_kg + (particle.mass_kg - left_kg);
+        if particle.dry_mass_kg - left_kg > mass_round_off_kg(budget_kg) {
             return Err(drop_node
                 .error(format!(
-                    "after the expelled streams and the separations up to this one, {} kg would be left, below the dry mass {} kg",
+                    "after the expelled streams and the separations up to this one, {} kg would be left, {} kg below the dry mass {} kg",
                     format_number(left_kg),
+                    format_number(particle.dry_mass_kg - left_kg),
                     format_number(particle.dry_mass_kg)
                 ))
                 .expected("streams and separations that leave at least `dry_mass`"));

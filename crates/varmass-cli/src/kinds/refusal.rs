@@ -84,13 +84,18 @@ pub fn describe(error: &ModelError, name: &str) -> String {
             mass_kg,
             dry_mass_kg,
             ..
-        } => format!(
-            "`{name}`: expelling {} kg and dropping {} kg from {} kg would take the mass below the dry mass {} kg",
-            format_number(*expelled_kg),
-            format_number(*dropped_kg),
-            format_number(*mass_kg),
-            format_number(*dry_mass_kg)
-        ),
+        } => {
+            let left = mass_kg - expelled_kg - dropped_kg;
+            format!(
+                "`{name}`: expelling {} kg and dropping {} kg from {} kg would leave {} kg, {} kg below the dry mass {} kg",
+                format_number(*expelled_kg),
+                format_number(*dropped_kg),
+                format_number(*mass_kg),
+                format_number(left),
+                format_number(dry_mass_kg - left),
+                format_number(*dry_mass_kg)
+            )
+        }
         ModelError::Inconsistent { reason, .. } => format!("`{name}`: {reason}"),
         ModelError::UnknownReference { name: what, .. } => {
             format!("`{name}` refers to \"{what}\", which does not exist")

@@ -266,7 +266,8 @@ fn read_stages(
                         format_number(burnt_kg),
                         format_number(propellant_mass_kg)
                     ))
-                    .expected("a thrust curve whose impulse is at most propellant × exhaust speed"));
+                    .expected("a thrust curve whose impulse is at most propellant × exhaust speed")
+                    .help(laws::matching_exhaust_speed(curve.integral(), propellant_mass_kg)));
             }
         }
         stages.push(Stage {

@@ -21,10 +21,13 @@ pub enum ModelError {
         /// Total mass, kg.
         mass_kg: f64,
     },
-    /// The streams and separations would take the mass below the dry mass.
+    /// The streams and separations would take the mass below the dry mass
+    /// by more than round-off ([`mass_round_off_kg`]).
     #[error(
         "{parameter}: expelling {expelled_kg} kg and dropping {dropped_kg} kg from {mass_kg} kg \
-         would take the mass below the dry mass {dry_mass_kg} kg"
+         would leave {} kg, {} kg below the dry mass {dry_mass_kg} kg",
+        .mass_kg - .expelled_kg - .dropped_kg,
+        .dry_mass_kg - (.mass_kg - .expelled_kg - .dropped_kg)
     )]
     MassBelowDry {
         /// The parameter that drives it there.
@@ -62,6 +65,16 @@ pub enum ModelError {
         /// Components available.
         capacity: usize,
     },
+}
+
+/// The round-off a budget of masses may carry, kg: 8 units in the last
+/// place of `scale_kg`, the sum of the masses that enter it (the initial
+/// mass, the expelled and the dropped masses). A budget such as
+/// m − Σ expelled − Σ dropped >= m_dry is met when it fails by at most
+/// this much: a dry mass of 1e-12 kg below 0.6 kg with a reservoir of
+/// 0.6 − 1e-12 kg leaves 9.99978e-13 kg, short by 2.2e-17 kg of round-off.
+pub fn mass_round_off_kg(scale_kg: f64) -> f64 {
+    8.0 * f64::EPSILON * scale_kg.abs()
 }
 
 /// Checks that `value` is positive and finite.

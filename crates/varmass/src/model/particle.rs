@@ -12,7 +12,7 @@
 //! height z, and only z components of vectors (forces, stream velocities)
 //! may be non-zero.
 
-use super::error::{finite, non_negative, positive, ModelError};
+use super::error::{finite, mass_round_off_kg, non_negative, positive, ModelError};
 use super::kinematics::Kinematics;
 use super::particle_system::ParticleSystem;
 use super::stream::{MassStream, StreamKind, StreamVelocity};
@@ -454,7 +454,7 @@ impl Particle {
             }
         }
         let left = self.mass_kg - expelled - dropped;
-        if left < self.dry_mass_kg * (1.0 - 1e-12) {
+        if self.dry_mass_kg - left > mass_round_off_kg(self.mass_kg + expelled + dropped) {
             return Err(ModelError::MassBelowDry {
                 parameter: if dropped > 0.0 {
                     "separations".into()

@@ -27,6 +27,18 @@ pub fn exhaust_speed(table: &Table<'_>, context: &Context<'_>) -> Result<f64> {
     }
 }
 
+/// The advice for a thrust curve of total impulse `impulse_n_s` that
+/// burns more than `propellant_kg`: the exhaust speed c = impulse /
+/// propellant at which it burns exactly the propellant.
+pub fn matching_exhaust_speed(impulse_n_s: f64, propellant_kg: f64) -> String {
+    format!(
+        "the curve's total impulse is {} N s: an exhaust speed of {} m/s (total impulse / propellant) burns exactly {} kg",
+        format_number(impulse_n_s),
+        format_number(impulse_n_s / propellant_kg),
+        format_number(propellant_kg)
+    )
+}
+
 /// A stream's rate law as read: a library law, or a formula (to become a
 /// closure of whatever the kind's laws take).
 #[derive(Debug, Clone)]
