@@ -166,7 +166,7 @@ fn a_dry_mass_budget_met_up_to_round_off_is_accepted() {
 #[test]
 fn a_thrust_curve_that_burns_the_reservoir_up_to_round_off_is_accepted() {
     // T / c = (0.6 - 1e-12) kg/s for 1 s: the reservoir, up to round-off.
-    let rate = "{ law = \"thrust\", times = [0.0, 1.0], thrust = [\"(0.6 - 1e-12) * 2000\", \"(0.6 - 1e-12) * 2000\"], exhaust_speed = 2000.0 }";
+    let rate = "{ law = \"thrust\", times = [0.0, 1.0], thrust = [\"(0.6 - 1e-12) * 100\", \"(0.6 - 1e-12) * 100\"], exhaust_speed = 100.0 }";
     let s = summary("tiny-dry-thrust", &tiny_dry(rate, "\"0.6 - 1e-12\""));
     assert!(relative(event(&s, "burnout")["t"].as_f64().unwrap(), 1.0) < 1e-9);
 }
@@ -201,12 +201,62 @@ burn = { law = "thrust", times = [0.0, 60.0], thrust = [25000.0, 25000.0] }
     );
     // The particle's thrust law beside a reservoir too small for it.
     let particle = tiny_dry(
-        "{ law = \"thrust\", times = [0.0, 1.0], thrust = [300.0, 300.0], exhaust_speed = 250.0 }",
+        "{ law = \"thrust\", times = [0.0, 1.0], thrust = [100.0, 100.0], exhaust_speed = 100.0 }",
         "0.5",
     );
     refused(
         &particle,
         "{ law = \"thrust\"",
-        &["300 N s", "an exhaust speed of 600 m/s"],
+        &["100 N s", "an exhaust speed of 200 m/s"],
+    );
+}
+
+/// A 1-D particle whose stream burns a thrust curve of 20 kN with an
+/// exhaust speed of 2000 m/s (10 kg/s), its `velocity` VELOCITY.
+const THRUST_STREAM: &str = r#"[scenario]
+kind = "particle"
+
+[particle]
+mass = 1000.0
+dry_mass = 500.0
+t_end = 100.0
+
+[[particle.streams]]
+name = "engine"
+kind = "expel"
+rate = { law = "thrust", times = [0.0, 30.0], thrust = [20000.0, 20000.0], exhaust_speed = 2000.0 }
+velocity = VELOCITY
+reservoir = 300.0
+"#;
+
+#[test]
+fn a_thrust_law_beside_a_stream_velocity_of_another_speed_is_refused_at_the_velocity() {
+    let text = THRUST_STREAM.replace("VELOCITY", "{ relative = -4000.0 }");
+    refused(
+        &text,
+        "{ relative = -4000.0 }",
+        &["4000 m/s", "exhaust speed is 2000 m/s", "2 times the thrust"],
+    );
+    let text = THRUST_STREAM.replace("VELOCITY", "{ absolute = 0.0 }");
+    refused(&text, "{ absolute = 0.0 }", &["constant relative velocity"]);
+    // The matching speed is accepted, in either direction along the line.
+    for w in ["-2000.0", "2000.0"] {
+        let text = THRUST_STREAM.replace("VELOCITY", &format!("{{ relative = {w} }}"));
+        let checked = run_text("thrust-velocity", &text, &["check"]);
+        assert_eq!(checked.code, 0, "{}", checked.stderr);
+    }
+}
+
+#[test]
+fn a_rigid_body_thrust_law_beside_a_jet_of_another_speed_is_refused_at_the_velocity() {
+    let text = TWO_JETS.replace(
+        "rate = { law = \"constant\", rate = 0.05 }\nvelocity = { relative = [0, -20, 0] }",
+        "rate = { law = \"thrust\", times = [0.0, 5.0], thrust = [1.0, 1.0], exhaust_speed = 40.0 }\nvelocity = { relative = [0, -20, 0] }",
+    );
+    assert_ne!(text, TWO_JETS);
+    refused(
+        &text,
+        "{ relative = [0, -20, 0] }",
+        &["20 m/s", "exhaust speed is 40 m/s", "0.5 times the thrust"],
     );
 }

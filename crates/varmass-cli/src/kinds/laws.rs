@@ -44,12 +44,12 @@ pub use rate::{
 use std::ops::Range;
 
 use varmass::math::Vec3;
-use varmass::model::{Dimension, Kinematics, StreamVelocity, Table as ValueTable};
+use varmass::model::{Dimension, Kinematics, RateLaw, StreamVelocity, Table as ValueTable};
 
 use crate::error::did_you_mean;
 use crate::formula::{Formula, Namespace};
 use crate::kinds::bridge;
-use crate::output::format_number;
+use crate::output::{format_number, format_rounded};
 use crate::scenario::reader::{quoted_list, Node, Result, Table};
 use crate::scenario::{compile_formula, Context};
 
@@ -385,6 +385,49 @@ impl VelocitySpec {
                 fallback_direction: fallback,
             },
         }
+    }
+}
+
+/// A `thrust` law's rate q = T / c makes the thrust T only when its mass
+/// leaves at the speed c relative to the body; a stream whose `velocity`
+/// says another speed would fly another thrust (q |w| = T |w| / c), so it
+/// is refused at `node` (the `velocity`). A velocity that is not a constant
+/// relative one (absolute, formulas) is refused too: its relative speed is
+/// not c in general. Other laws pass.
+pub fn check_thrust_velocity(law: &RateLaw, velocity: &VelocitySpec, node: &Node<'_>) -> Result<()> {
+    let RateLaw::Thrust {
+        exhaust_speed_m_s: c,
+        ..
+    } = law
+    else {
+        return Ok(());
+    };
+    let speed = match velocity {
+        VelocitySpec::Relative(VectorSpec::Constant(w)) => Some(w.norm()),
+        VelocitySpec::AlongVelocity { speed_m_s, .. } => Some(speed_m_s.abs()),
+        _ => None,
+    };
+    let expected = format!(
+        "a relative velocity of speed {} m/s (the `thrust` law's exhaust speed), such as `{{ relative = -{} }}` in 1-D",
+        format_number(*c),
+        format_number(*c)
+    );
+    match speed {
+        Some(s) if (s - c).abs() <= 1e-9 * c => Ok(()),
+        Some(s) => Err(node
+            .error(format!(
+                "the stream's mass leaves at {} m/s relative to the body, but its `thrust` law's exhaust speed is {} m/s: it would fly {} times the thrust curve",
+                format_number(s),
+                format_number(*c),
+                format_rounded(s / c, 6)
+            ))
+            .expected(expected)
+            .help("the `thrust` law's exhaust speed (or isp) sets both the rate and the thrust: give the velocity the same speed")),
+        None => Err(node
+            .error(
+                "a stream with a `thrust` law needs a constant relative velocity: with another velocity its thrust is not the curve's",
+            )
+            .expected(expected)),
     }
 }
 

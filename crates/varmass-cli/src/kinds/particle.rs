@@ -301,13 +301,12 @@ fn read_streams(
                     .expected("expelled masses that add up to at most `mass - dry_mass`"));
             }
         }
-        let velocity = laws::read_velocity(
-            &table.required("velocity", "{ relative = -2000.0 }")?,
-            context,
-            namespace,
-            dimension,
-        )?
-        .into_stream_velocity(dimension);
+        let velocity_node = table.required("velocity", "{ relative = -2000.0 }")?;
+        let velocity = laws::read_velocity(&velocity_node, context, namespace, dimension)?;
+        if let RateSpec::Law(law) = &spec {
+            laws::check_thrust_velocity(law, &velocity, &velocity_node)?;
+        }
+        let velocity = velocity.into_stream_velocity(dimension);
         let is_started = started.iter().any(|(s, _)| s == name);
         let starts_active = match table.get("starts_active") {
             Some(n) => {

@@ -124,7 +124,7 @@ pub fn read_streams(
             }
             None => Vec3::zeros(),
         };
-        let velocity = read_jet_velocity(&velocity_node, context, names, point_m)?;
+        let velocity = read_jet_velocity(&velocity_node, context, names, point_m, &rate)?;
         let stream = match kind {
             StreamKind::Expel => BodyStream::expel(name, element, rate, velocity, point_m),
             StreamKind::Absorb => BodyStream::absorb(name, element, rate, velocity, point_m),
@@ -171,15 +171,21 @@ fn read_body_rate(node: &Node<'_>, context: &Context<'_>, names: &BodyNames) -> 
 
 /// A stream's `velocity`: `{ relative = .. }` (body axes, relative to the
 /// body point the mass passes) or `{ absolute = .. }` (inertial), constants
-/// or formulas of the body.
+/// or formulas of the body; with a `thrust` law, a constant relative
+/// velocity of the law's exhaust speed ([`laws::check_thrust_velocity`]).
 fn read_jet_velocity(
     node: &Node<'_>,
     context: &Context<'_>,
     names: &BodyNames,
     point_m: Vec3,
+    rate: &BodyRate,
 ) -> Result<JetVelocity> {
+    let spec = laws::read_velocity(node, context, &names.namespace, Dimension::Three)?;
+    if let BodyRate::Law(law) = rate {
+        laws::check_thrust_velocity(law, &spec, node)?;
+    }
     Ok(
-        match laws::read_velocity(node, context, &names.namespace, Dimension::Three)? {
+        match spec {
             VelocitySpec::Relative(VectorSpec::Constant(w)) => JetVelocity::Relative(w),
             VelocitySpec::Absolute(VectorSpec::Constant(u)) => JetVelocity::Absolute(u),
             VelocitySpec::Relative(VectorSpec::Formulas(f)) => {
