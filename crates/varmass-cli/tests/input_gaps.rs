@@ -260,3 +260,30 @@ fn a_rigid_body_thrust_law_beside_a_jet_of_another_speed_is_refused_at_the_veloc
         &["20 m/s", "exhaust speed is 40 m/s", "0.5 times the thrust"],
     );
 }
+
+#[test]
+fn an_event_time_may_be_a_formula_of_the_parameters() {
+    let text = r#"[scenario]
+kind = "ode"
+
+[parameters]
+t_burn = 3.0
+
+[ode]
+variables = ["x"]
+initial = [0.0]
+rhs = ["1"]
+span = [0.0, 10.0]
+
+[[events]]
+name = "after_burn"
+at = "t_burn + 2"
+"#;
+    let s = summary("event-at-formula", text);
+    let after = event(&s, "after_burn");
+    assert!(relative(after["t"].as_f64().unwrap(), 5.0) < 1e-12, "{s}");
+    assert!(relative(state(after, "x"), 5.0) < 1e-12);
+    // A time that depends on the state is refused at its place.
+    let bad = text.replace("at = \"t_burn + 2\"", "at = \"x + 2\"");
+    refused(&bad, "\"x + 2\"", &["fixed before the run", "use `when`"]);
+}

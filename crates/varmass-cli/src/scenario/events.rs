@@ -10,7 +10,7 @@
 //!
 //! [[events]]
 //! name = "check"
-//! at = 2.5                 # or a fixed time, s
+//! at = 2.5                 # or a fixed time, s (a number or a formula of parameters)
 //!
 //! [[events]]
 //! name = "max_q"
@@ -228,7 +228,7 @@ fn read_trigger(table: &Table<'_>, name: &str, namespace: &Namespace) -> Result<
                 crossing,
             }
         }
-        "at" => Trigger::At(node.number()?),
+        "at" => Trigger::At(event_time(&node, namespace)?),
         "extremum" => {
             let extremum = match node.choice(&["max", "min", "either"])? {
                 "max" => Extremum::Maximum,
@@ -244,7 +244,7 @@ fn read_trigger(table: &Table<'_>, name: &str, namespace: &Namespace) -> Result<
         _ => {
             let delay_s = match table.get("delay") {
                 Some(d) => {
-                    let v = d.number()?;
+                    let v = event_time(&d, namespace)?;
                     if !(v.is_finite() && v >= 0.0) {
                         return Err(d
                             .error(format!("`delay` is {v}"))
@@ -395,6 +395,34 @@ pub fn read_integral(
         integrand: compile_formula(&integrand, namespace)?,
         initial_value,
     })
+}
+
+/// An event's `at`: a number, or a formula of the parameters (`"t_burn +
+/// 2"`), s. A formula of `t` or of the state is refused: a time event's
+/// time is fixed before the run.
+fn event_time(node: &Node<'_>, namespace: &Namespace) -> Result<f64> {
+    let time = match node.value {
+        toml::de::DeValue::String(_) => {
+            let formula = compile_formula(node, namespace)?;
+            if !formula.is_constant() {
+                return Err(node
+                    .error(format!(
+                        "`{}` is a time fixed before the run: it cannot depend on `t` or the state",
+                        node.path
+                    ))
+                    .expected("a number or a formula of the parameters, in s")
+                    .help("for an event where a formula of the state crosses zero, use `when`"));
+            }
+            formula.eval(&[])
+        }
+        _ => node.number()?,
+    };
+    if !time.is_finite() {
+        return Err(node
+            .error(format!("`{}` evaluates to {time}", node.path))
+            .expected("a finite time in s"));
+    }
+    Ok(time)
 }
 
 /// A user diagnostic: a quantity computed from the state at each sample.
