@@ -287,3 +287,17 @@ at = "t_burn + 2"
     let bad = text.replace("at = \"t_burn + 2\"", "at = \"x + 2\"");
     refused(&bad, "\"x + 2\"", &["fixed before the run", "use `when`"]);
 }
+
+#[test]
+fn rigid_body_diagnostics_and_events_see_the_total_mass() {
+    // 3 kg at the start (1 dry + 2 in the tank), 0.2 kg/s out until 10 s.
+    let text = format!(
+        "{TWO_JETS}\n[[events]]\nname = \"two_kg\"\nwhen = \"m - 2\"\n\n[diagnostics]\nweight = {{ formula = \"m * 9.81\", unit = \"N\" }}\n"
+    );
+    let s = summary("rigid-m", &text);
+    let two = event(&s, "two_kg");
+    assert!(relative(two["t"].as_f64().unwrap(), 5.0) < 1e-9, "{two}");
+    assert!(relative(two["diagnostics"]["weight"].as_f64().unwrap(), 2.0 * 9.81) < 1e-9);
+    let last = s["final"]["diagnostics"]["weight"].as_f64().unwrap();
+    assert!(relative(last, 9.81) < 1e-9, "{last}");
+}

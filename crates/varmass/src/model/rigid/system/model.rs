@@ -5,7 +5,7 @@
 
 use super::{l_mass, BodyCondition, RigidBodySystem, Role};
 use crate::integrate::{DynState, State};
-use crate::model::{EventAction, Model, StreamKind};
+use crate::model::{EventAction, Model, QuantitySpec, StreamKind};
 
 impl Model for RigidBodySystem {
     fn initial(&self) -> (f64, DynState) {
@@ -77,6 +77,18 @@ impl Model for RigidBodySystem {
                 StreamKind::Expel => el.mass_kg > 0.0,
                 StreamKind::Absorb => el.mass_kg < el.capacity_kg,
             };
+        }
+    }
+
+    /// `m`, the total mass (kg): the dry mass plus the elements' masses,
+    /// the sum of the m_n of (8.49).
+    fn quantities(&self) -> Vec<QuantitySpec> {
+        vec![QuantitySpec::new("m", "kg")]
+    }
+
+    fn evaluate_quantities(&mut self, _t: f64, y: &DynState, out: &mut [f64]) {
+        if let Some(total) = out.first_mut() {
+            *total = self.config.dry.mass_kg + self.masses(y.as_slice()).iter().sum::<f64>();
         }
     }
 
