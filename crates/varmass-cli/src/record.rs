@@ -275,7 +275,15 @@ impl RunObserver for Recorder {
         }
     }
 
+    /// An event's state as the model's change there leaves it for masses:
+    /// a mass (a state variable in kg) that the event's location left a
+    /// hair below zero, such as an element that empties at the event
+    /// (−2.7e-15 kg), is shown as 0, as the final state shows it after the
+    /// model's change (which clamps it). See [`settle_round_off_masses`].
     fn event(&mut self, name: &str, t: f64, state: &[f64], quantities: &[f64]) {
+        let mut state = state.to_vec();
+        settle_round_off_masses(&self.variables, &mut state);
+        let state = state.as_slice();
         self.diagnose(t, state, quantities);
         self.events.push(EventEntry {
             name: name.to_string(),
@@ -283,5 +291,25 @@ impl RunObserver for Recorder {
             state: summary::values(&self.variables, state),
             diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
         });
+    }
+}
+
+/// Sets to 0 the masses (state variables in kg) that are negative by no
+/// more than round-off: 1e-12 of the largest mass in the state (at least
+/// 1 kg), the threshold at which the library's models count an element as
+/// empty. A mass further below zero is left as it is, to be seen.
+pub fn settle_round_off_masses(variables: &[Quantity], state: &mut [f64]) {
+    let masses = || {
+        variables
+            .iter()
+            .zip(0..state.len())
+            .filter(|(q, _)| q.unit == "kg")
+            .map(|(_, i)| i)
+    };
+    let scale = masses().map(|i| state[i].abs()).fold(1.0, f64::max);
+    for i in masses().collect::<Vec<_>>() {
+        if state[i] < 0.0 && state[i] >= -1e-12 * scale {
+            state[i] = 0.0;
+        }
     }
 }

@@ -301,3 +301,21 @@ fn rigid_body_diagnostics_and_events_see_the_total_mass() {
     let last = s["final"]["diagnostics"]["weight"].as_f64().unwrap();
     assert!(relative(last, 9.81) < 1e-9, "{last}");
 }
+
+#[test]
+fn an_element_that_empties_at_an_event_shows_zero_mass_there_not_round_off() {
+    // The located emptying leaves the tank a hair below zero (-2.7e-15 kg
+    // before this was fixed); the event's record shows 0, as `final` does.
+    let s = summary("round-off-mass", TWO_JETS);
+    let empty = event(&s, "tank empty");
+    assert_eq!(state(empty, "m_tank"), 0.0, "{empty}");
+    assert_eq!(state(&s["final"], "m_tank"), 0.0);
+    let text = run_text("round-off-mass-text", TWO_JETS, &["run"]);
+    assert_eq!(text.code, 0, "{}", text.stderr);
+    let line = text
+        .stdout
+        .lines()
+        .find(|l| l.contains("tank empty"))
+        .unwrap();
+    assert!(line.contains("m_tank = 0 kg"), "{line}");
+}
