@@ -10,7 +10,7 @@ use anyhow::{Context as _, Result};
 use crate::output::csv::CsvWriter;
 use crate::output::labelled;
 use crate::output::plot::{self, Panel, Thinned};
-use crate::output::summary::{self, EventEntry, FinalEntry, Summary};
+use crate::output::summary::{self, EventEntry, FinalEntry, InitialEntry, Summary};
 use crate::progress::Progress;
 use crate::scenario::{Diagnostic, PlotFormat, Scenario};
 use crate::simulation::{Quantity, RunEnd, RunObserver, Scope};
@@ -45,6 +45,8 @@ pub struct Recorder {
     /// Which columns of `row` are plotted, and their samples.
     plot: Option<(Vec<usize>, Thinned)>,
     events: Vec<EventEntry>,
+    /// The first sample: the start of the run.
+    initial: Option<InitialEntry>,
     progress: Progress,
     /// Time of the last sample written.
     last_t: Option<f64>,
@@ -115,6 +117,7 @@ impl Recorder {
             csv,
             plot,
             events: Vec::new(),
+            initial: None,
             progress,
             last_t: None,
         })
@@ -158,6 +161,7 @@ impl Recorder {
             scenario: scenario.name.clone(),
             kind: scenario.simulation.kind().to_string(),
             units: summary::units(&all),
+            initial: self.initial.clone(),
             events: self.events.clone(),
             end: FinalEntry {
                 t: end.t,
@@ -254,6 +258,15 @@ impl RunObserver for Recorder {
 
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.progress.update(t);
+        if self.initial.is_none() {
+            // The start (once per run: not in the step loop's steady state).
+            self.diagnose(t, state, quantities);
+            self.initial = Some(InitialEntry {
+                t,
+                state: summary::values(&self.variables, state),
+                diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
+            });
+        }
         if self.csv.is_none() && self.plot.is_none() {
             return;
         }

@@ -319,3 +319,24 @@ fn an_element_that_empties_at_an_event_shows_zero_mass_there_not_round_off() {
         .unwrap();
     assert!(line.contains("m_tank = 0 kg"), "{line}");
 }
+
+#[test]
+fn the_summary_json_holds_the_initial_state_as_a_record() {
+    let text = format!(
+        "{TWO_JETS}\n[diagnostics]\nweight = {{ formula = \"m * 9.81\", unit = \"N\" }}\n"
+    );
+    let s = summary("initial-record", &text);
+    let initial = &s["initial"];
+    assert_eq!(initial["t"].as_f64(), Some(0.0), "{s}");
+    assert_eq!(state(initial, "m_tank"), 2.0);
+    assert_eq!(state(initial, "omega"), 1.0);
+    assert_eq!(state(initial, "phi"), 0.0);
+    assert!(relative(initial["diagnostics"]["weight"].as_f64().unwrap(), 3.0 * 9.81) < 1e-15);
+    assert_eq!(initial["diagnostics"]["mass"].as_f64(), Some(3.0));
+    // The same shape as the final record: the same state keys, in order.
+    let keys = |record: &Value| -> Vec<String> {
+        record["state"].as_object().unwrap().keys().cloned().collect()
+    };
+    assert_eq!(keys(initial), keys(&s["final"]));
+    assert_eq!(keys(initial), keys(event(&s, "tank empty")));
+}

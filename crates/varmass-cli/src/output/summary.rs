@@ -5,6 +5,7 @@
 //! ```json
 //! { "scenario": "...", "kind": "ode",
 //!   "units": { "t": "s", "x": "m", ... },
+//!   "initial": { "t": 0.0, "state": { ... } },
 //!   "events": [ { "name": "apogee", "t": 27.7, "state": { "x": ..., "v": ... } } ],
 //!   "final": { "t": ..., "stop": "apogee", "state": { ... } },
 //!   "stats": { "rhs_evals": ..., "steps_accepted": ..., "steps_rejected": ... },
@@ -36,6 +37,10 @@ pub struct Summary {
     pub kind: String,
     /// Unit of `t`, of every state variable and of every diagnostic.
     pub units: Map<String, Value>,
+    /// The start of the run: its time, state and diagnostics, as an event
+    /// record without a name (absent only if the run delivered no sample).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialEntry>,
     /// Events, in time order.
     pub events: Vec<EventEntry>,
     /// The end of the run.
@@ -75,6 +80,18 @@ pub struct EventEntry {
     /// Its time, s.
     pub t: f64,
     /// The state there.
+    pub state: Values,
+    /// The diagnostics there (absent when the scenario has none).
+    #[serde(skip_serializing_if = "Map::is_empty")]
+    pub diagnostics: Values,
+}
+
+/// The start of the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct InitialEntry {
+    /// Initial time, s.
+    pub t: f64,
+    /// The initial state.
     pub state: Values,
     /// The diagnostics there (absent when the scenario has none).
     #[serde(skip_serializing_if = "Map::is_empty")]
