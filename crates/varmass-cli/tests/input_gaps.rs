@@ -175,7 +175,11 @@ fn a_thrust_curve_that_burns_the_reservoir_up_to_round_off_is_accepted() {
 fn a_dry_mass_budget_refusal_shows_how_far_below_the_dry_mass_it_goes() {
     // 2e-13 kg too much: refused, and the message shows the shortfall.
     let text = tiny_dry("{ law = \"constant\", rate = 0.1 }", "\"0.6 - 8e-13\"");
-    refused(&text, "\"0.6 - 8e-13\"", &["1.9995", "e-13 kg below the dry mass"]);
+    refused(
+        &text,
+        "\"0.6 - 8e-13\"",
+        &["1.9995", "e-13 kg below the dry mass"],
+    );
 }
 
 #[test]
@@ -235,7 +239,11 @@ fn a_thrust_law_beside_a_stream_velocity_of_another_speed_is_refused_at_the_velo
     refused(
         &text,
         "{ relative = -4000.0 }",
-        &["4000 m/s", "exhaust speed is 2000 m/s", "2 times the thrust"],
+        &[
+            "4000 m/s",
+            "exhaust speed is 2000 m/s",
+            "2 times the thrust",
+        ],
     );
     let text = THRUST_STREAM.replace("VELOCITY", "{ absolute = 0.0 }");
     refused(&text, "{ absolute = 0.0 }", &["constant relative velocity"]);
@@ -322,20 +330,29 @@ fn an_element_that_empties_at_an_event_shows_zero_mass_there_not_round_off() {
 
 #[test]
 fn the_summary_json_holds_the_initial_state_as_a_record() {
-    let text = format!(
-        "{TWO_JETS}\n[diagnostics]\nweight = {{ formula = \"m * 9.81\", unit = \"N\" }}\n"
-    );
+    let text =
+        format!("{TWO_JETS}\n[diagnostics]\nweight = {{ formula = \"m * 9.81\", unit = \"N\" }}\n");
     let s = summary("initial-record", &text);
     let initial = &s["initial"];
     assert_eq!(initial["t"].as_f64(), Some(0.0), "{s}");
     assert_eq!(state(initial, "m_tank"), 2.0);
     assert_eq!(state(initial, "omega"), 1.0);
     assert_eq!(state(initial, "phi"), 0.0);
-    assert!(relative(initial["diagnostics"]["weight"].as_f64().unwrap(), 3.0 * 9.81) < 1e-15);
+    assert!(
+        relative(
+            initial["diagnostics"]["weight"].as_f64().unwrap(),
+            3.0 * 9.81
+        ) < 1e-15
+    );
     assert_eq!(initial["diagnostics"]["mass"].as_f64(), Some(3.0));
     // The same shape as the final record: the same state keys, in order.
     let keys = |record: &Value| -> Vec<String> {
-        record["state"].as_object().unwrap().keys().cloned().collect()
+        record["state"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect()
     };
     assert_eq!(keys(initial), keys(&s["final"]));
     assert_eq!(keys(initial), keys(event(&s, "tank empty")));

@@ -57,8 +57,13 @@ fn main() {
             let options = Options::new(Method::Dop853, tolerance, tolerance);
             let mut solver = Solver::<DynState>::new(options).expect("valid options");
             for _ in 0..repeats {
-                let run = simulate(black_box(&mut system), &mut solver, t_end, &mut ())
-                    .expect("the model solves");
+                let run = simulate(
+                    black_box(&mut system),
+                    &mut solver,
+                    t_end,
+                    &mut varmass::integrate::NoObserver,
+                )
+                .expect("the model solves");
                 evals = run.stats.rhs_evals;
             }
         }

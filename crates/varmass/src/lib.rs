@@ -19,23 +19,22 @@
 //! # Example: the second problem of Tsiolkovsky
 //!
 //! ```
-//! use varmass::integrate::{Options, Solver};
-//! use varmass::math::Vec3;
-//! use varmass::model::{simulate, Force, MassStream, Particle, RateLaw, StreamVelocity, Watch};
+//! use varmass::integrate::{NoObserver, Options, Solver};
+//! use varmass::model::{simulate, Force, MassStream, Particle, RateLaw, StreamVelocity};
 //!
 //! let mut rocket = Particle::one_dimensional(0.0, 0.0, 1000.0) // x = 0 m, v = 0, m = 1000 kg
 //!     .dry_mass(250.0)
 //!     .stream(MassStream::expel(
 //!         "engine",
 //!         RateLaw::Exponential { alpha_per_s: 0.05 }, // m = m00 e^(-alpha t), (8.37)
-//!         StreamVelocity::Relative(Vec3::new(0.0, 0.0, -2000.0)), // exhaust 2000 m/s down
+//!         StreamVelocity::exhaust_1d(2000.0),         // exhaust 2000 m/s downwards
 //!         750.0,                                      // propellant, kg
 //!     ))
 //!     .force(Force::UniformGravity { gravity_m_s2: 9.81 })
-//!     .watch(Watch::apogee(true)) // stop at the top
+//!     .stop_on("apogee") // watch the top, and stop there
 //!     .build()?;
-//! let mut solver = Solver::new(Options::new(Default::default(), 1e-10, 1e-10))?;
-//! let run = simulate(&mut rocket, &mut solver, 1e4, &mut ())?;
+//! let mut solver = Solver::new(Options::dop853().rtol(1e-10).atol(1e-10))?;
+//! let run = simulate(&mut rocket, &mut solver, 1e4, &mut NoObserver)?;
 //! assert_eq!(run.events[0].name, "burnout");
 //! assert!((run.events[0].t - 27.725887222397812).abs() < 1e-9);
 //! assert!((run.y[0] - 353370.498066).abs() < 1e-5); // the apogee of (8.47), m

@@ -394,7 +394,11 @@ impl VelocitySpec {
 /// is refused at `node` (the `velocity`). A velocity that is not a constant
 /// relative one (absolute, formulas) is refused too: its relative speed is
 /// not c in general. Other laws pass.
-pub fn check_thrust_velocity(law: &RateLaw, velocity: &VelocitySpec, node: &Node<'_>) -> Result<()> {
+pub fn check_thrust_velocity(
+    law: &RateLaw,
+    velocity: &VelocitySpec,
+    node: &Node<'_>,
+) -> Result<()> {
     let RateLaw::Thrust {
         exhaust_speed_m_s: c,
         ..

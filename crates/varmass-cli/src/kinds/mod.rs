@@ -201,6 +201,8 @@ pub fn solve_failure(
             *t,
             y,
         ),
+        // A failure of a newer library: its own message, at the start.
+        other => (other.to_string(), start.0, start.1),
     };
     SolveFailure {
         message,

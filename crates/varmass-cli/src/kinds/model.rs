@@ -540,6 +540,8 @@ fn end_of(
             RunStop::TimeLimit => "end_time".to_string(),
             RunStop::Event { name } => name.clone(),
             RunStop::PhaseLimit => "phase_limit".to_string(),
+            // A stop of a newer library: its debug form names it.
+            other => format!("{other:?}"),
         },
         stats: outcome.stats,
         quantities,

@@ -222,6 +222,7 @@ impl Simulation for OdeSimulation {
             stop: match outcome.stop {
                 StopReason::EndTime => "end_time".to_string(),
                 StopReason::Event { index } => events.name(index).to_string(),
+                other => format!("{other:?}"),
             },
             stats: outcome.stats,
             quantities: Vec::new(),

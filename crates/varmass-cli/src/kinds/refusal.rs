@@ -66,10 +66,7 @@ pub fn describe(error: &ModelError, name: &str) -> String {
     match error {
         ModelError::OutOfRange {
             value, expected, ..
-        } => format!(
-            "`{name}` must be {expected}, got {}",
-            format_number(*value)
-        ),
+        } => format!("`{name}` must be {expected}, got {}", format_number(*value)),
         ModelError::DryMassAboveTotal {
             dry_mass_kg,
             mass_kg,

@@ -227,12 +227,22 @@ pub(crate) fn model_section(ra: usize, rb: usize, batches: usize) -> Result<Valu
         }
         let mut solver = Solver::<DynState>::new(options).map_err(|e| e.to_string())?;
         let mut system = build();
-        let first =
-            simulate(&mut system, &mut solver, t_end, &mut ()).map_err(|e| e.to_string())?;
+        let first = simulate(
+            &mut system,
+            &mut solver,
+            t_end,
+            &mut varmass::integrate::NoObserver,
+        )
+        .map_err(|e| e.to_string())?;
         let timing = time_batches(
             || {
-                let r = simulate(black_box(&mut system), &mut solver, t_end, &mut ())
-                    .expect("solve succeeded once");
+                let r = simulate(
+                    black_box(&mut system),
+                    &mut solver,
+                    t_end,
+                    &mut varmass::integrate::NoObserver,
+                )
+                .expect("solve succeeded once");
                 r.y[0]
             },
             repeats,

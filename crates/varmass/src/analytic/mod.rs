@@ -71,6 +71,7 @@ pub enum ExampleVariant {
 
 /// Why a closed form could not be evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum AnalyticError {
     /// A parameter (or the time, angle or height asked about) is outside the
     /// domain where the formula holds.

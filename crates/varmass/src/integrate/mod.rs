@@ -32,5 +32,6 @@ pub use outcome::{Outcome, SolveError, Stats, StopReason};
 pub use solver::Solver;
 pub use state::{CapacityError, DynState, State, DYN_CAPACITY};
 pub use system::{
-    Crossing, EventKind, EventRecord, EventSpec, Observer, OdeSystem, OutputMode, Recorder,
+    Crossing, EventKind, EventRecord, EventSpec, NoObserver, Observer, OdeSystem, OutputMode,
+    Recorder,
 };

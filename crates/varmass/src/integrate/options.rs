@@ -146,6 +146,58 @@ impl Options {
         }
     }
 
+    /// Default options with DOP853 (adaptive), to refine with the builder
+    /// methods: `Options::dop853().rtol(1e-10).atol(1e-10)`.
+    pub fn dop853() -> Self {
+        Self::new(Method::Dop853, 1e-6, 1e-6)
+    }
+
+    /// Default options with DOPRI5 (adaptive).
+    pub fn dopri5() -> Self {
+        Self::new(Method::Dopri5, 1e-6, 1e-6)
+    }
+
+    /// Fixed steps of `step_s` with the classical RK4.
+    pub fn rk4(step_s: f64) -> Self {
+        Self::fixed(Method::Rk4, step_s)
+    }
+
+    /// Sets the relative tolerance.
+    pub fn rtol(mut self, rtol: f64) -> Self {
+        self.rtol = rtol;
+        self
+    }
+
+    /// Sets the absolute tolerance (in each component's unit).
+    pub fn atol(mut self, atol: f64) -> Self {
+        self.atol = atol;
+        self
+    }
+
+    /// Sets the largest step, s.
+    pub fn max_step(mut self, max_step_s: f64) -> Self {
+        self.max_step_s = max_step_s;
+        self
+    }
+
+    /// Sets the first step, s.
+    pub fn initial_step(mut self, initial_step_s: f64) -> Self {
+        self.initial_step_s = Some(initial_step_s);
+        self
+    }
+
+    /// Sets the most steps of one solve.
+    pub fn max_steps(mut self, max_steps: u64) -> Self {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// Makes any method fixed-step, with steps of `step_s`.
+    pub fn fixed_step(mut self, step_s: f64) -> Self {
+        self.step_control = StepControl::Fixed { step_s };
+        self
+    }
+
     /// Default options for a fixed-step solve.
     pub fn fixed(method: Method, step_s: f64) -> Self {
         Self {
@@ -252,6 +304,7 @@ impl Options {
 
 /// A setting that cannot be used.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OptionsError {
     /// A setting that must be positive and finite is not.
     #[error("{name} must be positive and finite, got {value}")]

@@ -28,6 +28,7 @@ impl std::ops::AddAssign for Stats {
 
 /// Why a solve stopped (a value, not an error).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum StopReason {
     /// The end of the time span was reached.
     EndTime,
@@ -57,6 +58,7 @@ pub struct Outcome<S> {
 /// A solve that could not go on. Every kind carries the time and state where
 /// it happened.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SolveError<S: std::fmt::Debug> {
     /// The settings are unusable.
     #[error("bad integrator settings: {0}")]

@@ -140,8 +140,16 @@ pub trait Observer<S> {
 }
 
 /// The observer that keeps nothing: events are still reported in the outcome
-/// when terminal.
+/// when terminal. [`NoObserver`] says the same by name.
 impl<S> Observer<S> for () {}
+
+/// An observer that keeps nothing, for a solve or a run whose outcome is
+/// all that is wanted: `simulate(&mut model, &mut solver, t_end, &mut
+/// NoObserver)`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NoObserver;
+
+impl<S> Observer<S> for NoObserver {}
 
 /// An observer that stores every sample and event in memory.
 #[derive(Debug, Clone)]

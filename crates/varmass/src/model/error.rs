@@ -2,6 +2,7 @@
 
 /// A model that cannot be built as configured.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// A quantity that must be positive (or non-negative) is not.
     #[error("{parameter} must be {expected}, got {value}")]

@@ -17,6 +17,7 @@ pub type ForceFunction = Arc<dyn Fn(&Kinematics) -> Vec3 + Send + Sync>;
 
 /// Air density against altitude z (m), kg/m³.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Density {
     /// The same everywhere.
     Constant {
@@ -75,6 +76,7 @@ impl Density {
 
 /// One external force.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum Force {
     /// Uniform gravity −m g ẑ on the current mass.
     UniformGravity {

@@ -41,6 +41,7 @@ impl Dimension {
 
 /// What sets off a separation.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Trigger {
     /// The stream of that name runs dry.
     StreamEmpty(String),
@@ -71,6 +72,7 @@ pub type EventFunction = Arc<dyn Fn(&Kinematics) -> f64 + Send + Sync>;
 
 /// A condition to watch for along the trajectory.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum Condition {
     /// The vertical velocity falls through zero (the top of the climb).
     Apogee,
@@ -278,7 +280,9 @@ impl Particle {
         self
     }
 
-    /// Ends the run at the event of that name.
+    /// Ends the run at the event of that name. `"apogee"` or `"impact"`
+    /// (on the ground z = 0) without a watch of that name is watched too,
+    /// when the particle is built, as the command line's `stop_on` does.
     pub fn stop_on(mut self, event: &str) -> Self {
         self.stop_on.push(event.to_string());
         self
@@ -290,8 +294,20 @@ impl Particle {
         self
     }
 
-    /// Checks the configuration and builds the system to integrate.
-    pub fn build(self) -> Result<ParticleSystem, ModelError> {
+    /// Checks the configuration and builds the system to integrate. A
+    /// `stop_on` of `"apogee"` or `"impact"` without a watch of that name
+    /// adds that watch ([`Watch::apogee`], [`Watch::impact`]).
+    pub fn build(mut self) -> Result<ParticleSystem, ModelError> {
+        for name in ["apogee", "impact"] {
+            let stops = self.stop_on.iter().any(|s| s == name);
+            if stops && !self.watches.iter().any(|w| w.name == name) {
+                self.watches.push(if name == "apogee" {
+                    Watch::apogee(true)
+                } else {
+                    Watch::impact(true)
+                });
+            }
+        }
         self.validate()?;
         ParticleSystem::new(self)
     }

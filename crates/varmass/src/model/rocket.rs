@@ -46,6 +46,7 @@ impl Exhaust {
 
 /// How a stage burns its propellant.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Burn {
     /// At a constant rate, all of it in `duration_s`.
     ConstantRate {
@@ -75,6 +76,46 @@ pub struct Stage {
     pub exhaust: Exhaust,
     /// Burn law.
     pub burn: Burn,
+}
+
+impl Stage {
+    /// A stage called `name` of `dry_mass_kg` structure and
+    /// `propellant_mass_kg` propellant, whose engine's exhaust leaves at
+    /// `exhaust_speed_m_s` relative to the rocket (its thrust q c, (8.19)).
+    pub fn new(
+        name: &str,
+        dry_mass_kg: f64,
+        propellant_mass_kg: f64,
+        exhaust_speed_m_s: f64,
+        burn: Burn,
+    ) -> Self {
+        Self {
+            name: name.to_string(),
+            dry_mass_kg,
+            propellant_mass_kg,
+            exhaust: Exhaust::Speed { exhaust_speed_m_s },
+            burn,
+        }
+    }
+
+    /// The same stage with its exhaust given as a specific impulse, s
+    /// (c = Isp g0, g0 = 9.80665 m/s²).
+    pub fn specific_impulse(mut self, specific_impulse_s: f64) -> Self {
+        self.exhaust = Exhaust::SpecificImpulse { specific_impulse_s };
+        self
+    }
+}
+
+impl Burn {
+    /// All the propellant at one rate, in `duration_s`.
+    pub fn constant_rate(duration_s: f64) -> Self {
+        Self::ConstantRate { duration_s }
+    }
+
+    /// q = alpha m until the propellant is gone ((8.37) when alone).
+    pub fn exponential(alpha_per_s: f64) -> Self {
+        Self::Exponential { alpha_per_s }
+    }
 }
 
 /// Where the thrust points.
@@ -124,6 +165,12 @@ impl Rocket {
         }
     }
 
+    /// Sets the payload, the mass carried above the last stage, kg.
+    pub fn payload(mut self, payload_mass_kg: f64) -> Self {
+        self.payload_mass_kg = payload_mass_kg;
+        self
+    }
+
     /// Adds a force.
     pub fn force(mut self, force: Force) -> Self {
         self.body.forces.push(force);
@@ -136,7 +183,9 @@ impl Rocket {
         self
     }
 
-    /// Ends the run at the event of that name.
+    /// Ends the run at the event of that name; `"apogee"` or `"impact"`
+    /// without a watch of that name is watched too (see
+    /// [`Particle::stop_on`]).
     pub fn stop_on(mut self, event: &str) -> Self {
         self.body.stop_on.push(event.to_string());
         self

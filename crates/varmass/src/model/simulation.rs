@@ -164,6 +164,7 @@ pub struct EventHit {
 
 /// Why a run ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum RunStop {
     /// The time limit was reached.
     TimeLimit,

@@ -33,6 +33,7 @@ pub type VelocityFunction = Arc<dyn Fn(&Kinematics) -> Vec3 + Send + Sync>;
 
 /// A quantity of the body's state that a proportional rate law follows.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum StateQuantity {
     /// The speed |v|, m/s.
     Speed,
@@ -132,6 +133,7 @@ impl Table {
 /// How fast a stream moves mass, q >= 0 in kg/s. Time-based laws run on the
 /// stream's own clock τ = t − (time the stream was started).
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum RateLaw {
     /// q = `rate_kg_s` for 0 <= τ <= `duration_s`, then the stream ends
     /// exactly at τ = `duration_s` (a time event). With `duration_s =
@@ -369,6 +371,7 @@ impl RateLaw {
 
 /// The velocity of a stream's mass as it leaves or arrives.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum StreamVelocity {
     /// A constant absolute velocity u, m/s (chain links at rest: u = 0).
     Absolute(Vec3),
@@ -403,6 +406,25 @@ impl fmt::Debug for StreamVelocity {
 }
 
 impl StreamVelocity {
+    /// The exhaust of a 1-D rocket thrusting up: its mass leaves downwards
+    /// at `exhaust_speed_m_s` relative to the body, w = −c ẑ, so the thrust
+    /// is q c upwards (8.19)–(8.21).
+    pub fn exhaust_1d(exhaust_speed_m_s: f64) -> Self {
+        Self::Relative(Vec3::new(0.0, 0.0, -exhaust_speed_m_s))
+    }
+
+    /// A relative velocity w (m/s, up positive) along a 1-D particle's
+    /// vertical line (8.17).
+    pub fn relative_1d(w_m_s: f64) -> Self {
+        Self::Relative(Vec3::new(0.0, 0.0, w_m_s))
+    }
+
+    /// An absolute velocity u (m/s, up positive) along a 1-D particle's
+    /// vertical line (mass picked up at rest: 0).
+    pub fn absolute_1d(u_m_s: f64) -> Self {
+        Self::Absolute(Vec3::new(0.0, 0.0, u_m_s))
+    }
+
     /// The relative velocity w = u − v (8.17), m/s.
     #[inline]
     pub fn relative_m_s(&self, k: &Kinematics) -> Vec3 {

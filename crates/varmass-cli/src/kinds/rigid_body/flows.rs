@@ -184,27 +184,25 @@ fn read_jet_velocity(
     if let BodyRate::Law(law) = rate {
         laws::check_thrust_velocity(law, &spec, node)?;
     }
-    Ok(
-        match spec {
-            VelocitySpec::Relative(VectorSpec::Constant(w)) => JetVelocity::Relative(w),
-            VelocitySpec::Absolute(VectorSpec::Constant(u)) => JetVelocity::Absolute(u),
-            VelocitySpec::Relative(VectorSpec::Formulas(f)) => {
-                JetVelocity::RelativeFunction(names.vector(*f))
-            }
-            VelocitySpec::Absolute(VectorSpec::Formulas(f)) => {
-                // w = R^T (u - v_p), the relative velocity the library takes.
-                let absolute = names.vector(*f);
-                JetVelocity::RelativeFunction(std::sync::Arc::new(move |k| {
-                    k.rotation.transpose() * (absolute(k) - k.point_velocity_m_s(&point_m))
-                }))
-            }
-            VelocitySpec::AlongVelocity { .. } => {
-                return Err(node
-                    .error("`along_velocity` is a particle's stream velocity")
-                    .expected("`{ relative = [x, y, z] }` (body axes) or `{ absolute = [x, y, z] }` (inertial)"))
-            }
-        },
-    )
+    Ok(match spec {
+        VelocitySpec::Relative(VectorSpec::Constant(w)) => JetVelocity::Relative(w),
+        VelocitySpec::Absolute(VectorSpec::Constant(u)) => JetVelocity::Absolute(u),
+        VelocitySpec::Relative(VectorSpec::Formulas(f)) => {
+            JetVelocity::RelativeFunction(names.vector(*f))
+        }
+        VelocitySpec::Absolute(VectorSpec::Formulas(f)) => {
+            // w = R^T (u - v_p), the relative velocity the library takes.
+            let absolute = names.vector(*f);
+            JetVelocity::RelativeFunction(std::sync::Arc::new(move |k| {
+                k.rotation.transpose() * (absolute(k) - k.point_velocity_m_s(&point_m))
+            }))
+        }
+        VelocitySpec::AlongVelocity { .. } => return Err(node
+            .error("`along_velocity` is a particle's stream velocity")
+            .expected(
+                "`{ relative = [x, y, z] }` (body axes) or `{ absolute = [x, y, z] }` (inertial)",
+            )),
+    })
 }
 
 /// Reads `[[rigid_body.moments]]` (absent means none).

@@ -57,6 +57,7 @@ pub type MomentFunction = Arc<dyn Fn(&BodyKinematics<'_>) -> Vec3 + Send + Sync>
 
 /// An external couple (a moment that is the same about every point).
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum Moment {
     /// Constant in body axes, N m.
     Body(Vec3),
@@ -90,6 +91,7 @@ impl Moment {
 
 /// A condition to watch for.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum BodyCondition {
     /// A time, s.
     Time {

@@ -19,6 +19,7 @@ pub type InertiaFunction = Arc<dyn Fn(f64) -> (Mat3, Mat3) + Send + Sync>;
 
 /// How an element's inertia about its own centre depends on its mass.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum InertiaLaw {
     /// A point mass: no inertia about its own centre.
     Point,

@@ -21,6 +21,7 @@ pub type BodyVectorFunction = Arc<dyn Fn(&BodyKinematics<'_>) -> Vec3 + Send + S
 
 /// How fast a body's stream moves mass, q >= 0 in kg/s.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum BodyRate {
     /// Any of the particle's laws ([`RateLaw`]), on the stream's clock
     /// τ = t − start time, seeing the centre of mass as a particle
@@ -93,6 +94,7 @@ impl BodyRate {
 
 /// The velocity of a body stream's mass as it passes its point.
 #[derive(Clone)]
+#[non_exhaustive]
 pub enum JetVelocity {
     /// Relative to the body point, in body axes, m/s: a nozzle along body
     /// axis e with exhaust speed c is `Relative(−c e)`; mass leaving with the
