@@ -357,3 +357,53 @@ fn the_summary_json_holds_the_initial_state_as_a_record() {
     assert_eq!(keys(initial), keys(&s["final"]));
     assert_eq!(keys(initial), keys(event(&s, "tank empty")));
 }
+
+/// A 1-D body of 10 kg thrown up at 300 m/s in sea-level air of 1.225
+/// kg/m³ (area 0.05 m², no gravity), slowed by FORCE.
+const DRAG: &str = r#"[scenario]
+kind = "particle"
+
+[particle]
+mass = 10.0
+velocity = 300.0
+t_end = 20.0
+
+[[particle.forces]]
+FORCE
+"#;
+
+#[test]
+fn a_drag_coefficient_may_be_a_formula_of_the_state() {
+    let cd = "0.3 + 0.1 * abs(v) / 340";
+    let drag = DRAG.replace(
+        "FORCE",
+        &format!("type = \"drag\"\ndrag_coefficient = \"{cd}\"\narea = 0.05\ndensity = 1.225"),
+    );
+    let formula = DRAG.replace(
+        "FORCE",
+        &format!("type = \"formula\"\nforce = \"-0.5 * 1.225 * ({cd}) * 0.05 * abs(v) * v\""),
+    );
+    let constant = DRAG.replace(
+        "FORCE",
+        "type = \"drag\"\ndrag_coefficient = 0.3\narea = 0.05\ndensity = 1.225",
+    );
+    let v = |text: &str, tag: &str| state(&summary(tag, text)["final"], "v");
+    let (with_drag, with_formula, with_constant) = (
+        v(&drag, "cd-formula"),
+        v(&formula, "cd-force"),
+        v(&constant, "cd-constant"),
+    );
+    // The same force written out as a formula gives the same flight.
+    assert!(
+        relative(with_drag, with_formula) < 1e-9,
+        "{with_drag} {with_formula}"
+    );
+    // And the coefficient's growth with speed shows: more drag than 0.3.
+    assert!(
+        with_drag < with_constant * (1.0 - 1e-3),
+        "{with_drag} {with_constant}"
+    );
+    // With a constant coefficient, 1/v = 1/v0 + k t, k = rho Cd A / (2 m).
+    let k = 1.225 * 0.3 * 0.05 / (2.0 * 10.0);
+    assert!(relative(with_constant, 1.0 / (1.0 / 300.0 + k * 20.0)) < 1e-9);
+}

@@ -128,3 +128,38 @@ fn a_one_dimensional_exhaust_is_given_by_its_speed() {
         -2000.0
     );
 }
+
+#[test]
+fn a_drag_coefficient_may_be_a_function_of_the_kinematics() {
+    use std::sync::Arc;
+    use varmass::math::Vec3;
+    use varmass::model::{Density, Kinematics};
+    let k = Kinematics {
+        t_s: 0.0,
+        position_m: Vec3::new(0.0, 0.0, 1000.0),
+        velocity_m_s: Vec3::new(30.0, 0.0, 40.0),
+        mass_kg: 10.0,
+    };
+    let density = Density::Exponential {
+        sea_level_kg_m3: 1.225,
+        scale_height_m: 8500.0,
+    };
+    // Cd = 0.3 + 0.1 |v| / 340: at |v| = 50 m/s, 0.3 + 5 / 340.
+    let variable = Force::VariableDrag {
+        drag_coefficient: Arc::new(|k: &Kinematics| 0.3 + 0.1 * k.speed_m_s() / 340.0),
+        reference_area_m2: 0.5,
+        density: density.clone(),
+        wind_m_s: Vec3::zeros(),
+    };
+    let constant = Force::Drag {
+        drag_coefficient: 0.3 + 5.0 / 340.0,
+        reference_area_m2: 0.5,
+        density,
+        wind_m_s: Vec3::zeros(),
+    };
+    let (a, b) = (variable.force_n(&k), constant.force_n(&k));
+    assert!((a - b).norm() <= 1e-14 * b.norm(), "{a:?} {b:?}");
+    let rho = 1.225 * (-1000.0_f64 / 8500.0).exp();
+    let expected = 0.5 * rho * (0.3 + 5.0 / 340.0) * 0.5 * 50.0 * 50.0;
+    assert!(relative(a.norm(), expected) < 1e-14);
+}

@@ -2,7 +2,8 @@
 //! frame with z up, N.
 //!
 //! Gravity acts on the *current* mass m(t). Drag is the quadratic law
-//! F = −½ ρ C_d A |v_air| v_air with v_air = v − wind.
+//! F = −½ ρ C_d A |v_air| v_air with v_air = v − wind, with a constant C_d
+//! or one that depends on the state (C_d(|v|), C_d(Mach)).
 
 use std::fmt;
 use std::sync::Arc;
@@ -14,6 +15,9 @@ use crate::math::Vec3;
 
 /// A force given as a closure of the body's kinematics; returns N.
 pub type ForceFunction = Arc<dyn Fn(&Kinematics) -> Vec3 + Send + Sync>;
+/// A drag coefficient given as a closure of the body's kinematics
+/// (C_d(|v|), C_d(Mach)); dimensionless.
+pub type DragCoefficientFunction = Arc<dyn Fn(&Kinematics) -> f64 + Send + Sync>;
 
 /// Air density against altitude z (m), kg/m³.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,6 +106,21 @@ pub enum Force {
         /// Wind velocity, m/s.
         wind_m_s: Vec3,
     },
+    /// Quadratic drag −½ ρ(z) C_d(k) A |v − wind| (v − wind) whose
+    /// coefficient is a function of the kinematics k (C_d of the speed, or
+    /// of a Mach number the function computes); [`Force::Drag`] is the
+    /// constant case (and its faster path). The coefficient is used as the
+    /// function gives it.
+    VariableDrag {
+        /// C_d(k), dimensionless.
+        drag_coefficient: DragCoefficientFunction,
+        /// Reference area A, m².
+        reference_area_m2: f64,
+        /// Air density.
+        density: Density,
+        /// Wind velocity, m/s.
+        wind_m_s: Vec3,
+    },
     /// A constant force, N.
     Constant(Vec3),
     /// Any force of (t, state), N.
@@ -127,6 +146,14 @@ impl fmt::Debug for Force {
             } => write!(
                 f,
                 "Drag(Cd {drag_coefficient}, A {reference_area_m2}, {density:?})"
+            ),
+            Self::VariableDrag {
+                reference_area_m2,
+                density,
+                ..
+            } => write!(
+                f,
+                "VariableDrag(Cd(..), A {reference_area_m2}, {density:?})"
             ),
             Self::Constant(v) => write!(f, "Constant({v:?})"),
             Self::Custom(_) => write!(f, "Custom(..)"),
@@ -162,6 +189,16 @@ impl Force {
                 density.validate(&format!("{p}.density"))?;
                 vector("wind_m_s", wind_m_s)
             }
+            Self::VariableDrag {
+                reference_area_m2,
+                density,
+                wind_m_s,
+                ..
+            } => {
+                non_negative(format!("{p}.reference_area_m2"), *reference_area_m2)?;
+                density.validate(&format!("{p}.density"))?;
+                vector("wind_m_s", wind_m_s)
+            }
             Self::Constant(v) => vector("force_n", v),
             Self::Custom(_) => Ok(()),
         }
@@ -188,6 +225,17 @@ impl Force {
                 let air = k.velocity_m_s - wind_m_s;
                 let rho = density.at_altitude(k.position_m.z);
                 air * (-0.5 * rho * drag_coefficient * reference_area_m2 * air.norm())
+            }
+            Self::VariableDrag {
+                drag_coefficient,
+                reference_area_m2,
+                density,
+                wind_m_s,
+            } => {
+                let air = k.velocity_m_s - wind_m_s;
+                let rho = density.at_altitude(k.position_m.z);
+                let cd = drag_coefficient(k);
+                air * (-0.5 * rho * cd * reference_area_m2 * air.norm())
             }
             Self::Constant(v) => *v,
             Self::Custom(f) => f(k),

@@ -35,7 +35,7 @@ pub use augmented::{
 pub use chain::{ChainHeap, ChainVariant};
 pub use drum::{DrumRope, DrumSystem, DrumVariant};
 pub use error::{mass_round_off_kg, ModelError};
-pub use force::{Density, Force, ForceFunction};
+pub use force::{Density, DragCoefficientFunction, Force, ForceFunction};
 pub use kinematics::Kinematics;
 pub use particle::{Condition, Dimension, EventFunction, Particle, Separation, Trigger, Watch};
 pub use particle_system::ParticleSystem;

@@ -523,7 +523,9 @@ impl Particle {
         for (f, force) in self.forces.iter().enumerate() {
             let bad = match force {
                 Force::Constant(v) => off_line(v),
-                Force::Drag { wind_m_s, .. } => off_line(wind_m_s),
+                Force::Drag { wind_m_s, .. } | Force::VariableDrag { wind_m_s, .. } => {
+                    off_line(wind_m_s)
+                }
                 _ => false,
             };
             if bad {

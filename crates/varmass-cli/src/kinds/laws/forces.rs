@@ -7,11 +7,11 @@ use varmass::model::{Density, Dimension, Force};
 
 use super::{
     constant_vector, non_negative_constant, positive_constant, read_table, read_vector_spec,
-    tagged, vector_closure, VectorSpec,
+    scalar_closure, tagged, vector_closure, VectorSpec,
 };
 use crate::formula::{Formula, Namespace};
 use crate::scenario::reader::{Node, Result};
-use crate::scenario::Context;
+use crate::scenario::{compile_formula, Context};
 
 /// A force as read.
 #[derive(Debug, Clone)]
@@ -20,6 +20,17 @@ pub enum ForceSpec {
     Law(Force),
     /// Formulas of the components, N.
     Formula(Box<[Formula; 3]>),
+    /// A drag whose coefficient is a formula of the namespace.
+    VariableDrag {
+        /// C_d, dimensionless.
+        drag_coefficient: Box<Formula>,
+        /// A, m².
+        reference_area_m2: f64,
+        /// Air density.
+        density: Density,
+        /// Wind, m/s.
+        wind_m_s: Vec3,
+    },
 }
 
 impl ForceSpec {
@@ -28,6 +39,17 @@ impl ForceSpec {
         match self {
             ForceSpec::Law(force) => force,
             ForceSpec::Formula(f) => Force::Custom(vector_closure(*f, dimension)),
+            ForceSpec::VariableDrag {
+                drag_coefficient,
+                reference_area_m2,
+                density,
+                wind_m_s,
+            } => Force::VariableDrag {
+                drag_coefficient: scalar_closure(*drag_coefficient, dimension),
+                reference_area_m2,
+                density,
+                wind_m_s,
+            },
         }
     }
 }
@@ -58,8 +80,9 @@ pub const FORCE_TYPES: &[(&str, &[&str])] = &[
 /// - `gravity`: `g` (m/s^2): -m g along z, on the current mass;
 /// - `inverse_square_gravity`: `g0` (m/s^2 at z = 0), `radius` (m):
 ///   -m g0 (R / (R + z))^2 along z;
-/// - `drag`: `drag_coefficient`, `area` (m^2), `density` (see
-///   [`read_density`]) and `wind` (m/s, default 0): -1/2 rho Cd A |v - wind| (v - wind);
+/// - `drag`: `drag_coefficient` (a number, or a formula of `namespace`:
+///   Cd(v), Cd(Mach)), `area` (m^2), `density` (see [`read_density`]) and
+///   `wind` (m/s, default 0): -1/2 rho Cd A |v - wind| (v - wind);
 /// - `constant`: `force` (N), a vector of numbers;
 /// - `formula`: `force` (N), a vector of formulas of `namespace`.
 pub fn read_force(
@@ -77,18 +100,32 @@ pub fn read_force(
             surface_gravity_m_s2: context.constant(&table.required("g0", "9.80665")?)?,
             radius_m: positive_constant(&table.required("radius", "6371000.0")?, context)?,
         },
-        "drag" => Force::Drag {
-            drag_coefficient: non_negative_constant(
-                &table.required("drag_coefficient", "0.3")?,
-                context,
-            )?,
-            reference_area_m2: non_negative_constant(&table.required("area", "1.0")?, context)?,
-            density: read_density(&table.required("density", "1.225")?, context)?,
-            wind_m_s: match table.get("wind") {
+        "drag" => {
+            let cd_node = table.required("drag_coefficient", "0.3")?;
+            let coefficient = compile_formula(&cd_node, namespace)?;
+            let reference_area_m2 =
+                non_negative_constant(&table.required("area", "1.0")?, context)?;
+            let density = read_density(&table.required("density", "1.225")?, context)?;
+            let wind_m_s = match table.get("wind") {
                 Some(w) => constant_vector(&w, context, dimension, "m/s")?,
                 None => Vec3::zeros(),
-            },
-        },
+            };
+            if !coefficient.is_constant() {
+                return Ok(ForceSpec::VariableDrag {
+                    drag_coefficient: Box::new(coefficient),
+                    reference_area_m2,
+                    density,
+                    wind_m_s,
+                });
+            }
+            // A number or a formula of the parameters: the constant drag.
+            Force::Drag {
+                drag_coefficient: non_negative_constant(&cd_node, context)?,
+                reference_area_m2,
+                density,
+                wind_m_s,
+            }
+        }
         "constant" => Force::Constant(constant_vector(
             &table.required("force", "<N>")?,
             context,
