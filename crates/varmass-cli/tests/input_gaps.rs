@@ -407,3 +407,73 @@ fn a_drag_coefficient_may_be_a_formula_of_the_state() {
     let k = 1.225 * 0.3 * 0.05 / (2.0 * 10.0);
     assert!(relative(with_constant, 1.0 / (1.0 / 300.0 + k * 20.0)) < 1e-9);
 }
+
+/// Runs `text`, expecting a solve failure (exit code 1) whose message holds
+/// every one of `needles`.
+fn fails_with(tag: &str, text: &str, needles: &[&str]) {
+    let ran = run_text(tag, text, &["run"]);
+    assert_eq!(ran.code, 1, "{}", ran.stderr);
+    assert!(
+        ran.stderr
+            .contains("the right-hand side is not finite there"),
+        "{}",
+        ran.stderr
+    );
+    for needle in needles {
+        assert!(
+            ran.stderr.contains(needle),
+            "expected {needle:?} in:\n{}",
+            ran.stderr
+        );
+    }
+}
+
+#[test]
+fn a_non_finite_right_hand_side_names_the_formula_that_made_it() {
+    // x reaches 0 at t = 1; sqrt(x) is NaN just after.
+    let ode = r#"[scenario]
+kind = "ode"
+
+[ode]
+variables = ["x", "y"]
+initial = [1.0, 0.0]
+rhs = ["-1", "sqrt(x)"]
+span = [0.0, 2.0]
+"#;
+    fails_with("nan-ode", ode, &["`ode.rhs[1]` (\"sqrt(x)\") gives NaN"]);
+}
+
+#[test]
+fn a_non_finite_right_hand_side_names_the_stream_or_force_that_made_it() {
+    let particle = r#"[scenario]
+kind = "particle"
+
+[particle]
+mass = 100.0
+dry_mass = 10.0
+t_end = 10.0
+
+[[particle.streams]]
+name = "engine"
+kind = "expel"
+rate = "sqrt(4 - t)"
+velocity = { relative = -100.0 }
+reservoir = 50.0
+"#;
+    fails_with(
+        "nan-stream",
+        particle,
+        &["`particle.streams[0].rate` (stream \"engine\") gives a rate of NaN kg/s"],
+    );
+    let force = particle
+        .replace("rate = \"sqrt(4 - t)\"", "rate = 1.0")
+        .replace(
+        "reservoir = 50.0\n",
+        "reservoir = 50.0\n\n[[particle.forces]]\ntype = \"formula\"\nforce = \"sqrt(3 - t)\"\n",
+    );
+    fails_with(
+        "nan-force",
+        &force,
+        &["`particle.forces[0]` gives a force of [0, 0, NaN] N"],
+    );
+}

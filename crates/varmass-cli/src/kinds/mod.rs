@@ -12,6 +12,7 @@ pub mod chain;
 pub mod drum;
 pub mod laws;
 pub mod model;
+pub mod non_finite;
 pub mod ode;
 pub mod particle;
 pub mod refusal;
@@ -192,7 +193,7 @@ pub fn solve_failure(
             y,
         ),
         SolveError::NonFiniteDerivative { t, y } => (
-            "the right-hand side is not finite there (NaN or infinity)".to_string(),
+            non_finite::NON_FINITE.to_string(),
             *t,
             y,
         ),

@@ -21,9 +21,9 @@ use varmass::integrate::{
     DYN_CAPACITY,
 };
 
-use crate::error::SolveFailure;
+use crate::error::{shown, SolveFailure};
 use crate::formula::Formula;
-use crate::kinds::{solve_failure, ForwardingObserver};
+use crate::kinds::{non_finite, solve_failure, ForwardingObserver};
 use crate::scenario::reader::{Node, Result, Table};
 use crate::scenario::{compile_formula, Context};
 use crate::simulation::{
@@ -160,6 +160,30 @@ impl OdeSystem for System<'_> {
     }
 }
 
+impl OdeSimulation {
+    /// Names the `rhs` formulas that are not finite where a solve failed
+    /// so (a cold path; see [`non_finite::explain`]).
+    fn explain(&self, failure: &mut SolveFailure, events: &UserEvents) {
+        let values = |t: f64, y: &[f64]| -> Vec<f64> {
+            let mut scope = events.scope.clone();
+            scope.set(t, y);
+            self.rhs.iter().map(|f| f.eval(scope.values())).collect()
+        };
+        let direction = if self.t_end >= self.t0 { 1.0 } else { -1.0 };
+        non_finite::explain(failure, direction, values, |t, y| {
+            values(t, y)
+                .into_iter()
+                .zip(&self.rhs)
+                .enumerate()
+                .filter_map(|(i, (value, f))| {
+                    non_finite::not_finite(value)
+                        .map(|v| format!("`ode.rhs[{i}]` (\"{}\") gives {v}", shown(f.text())))
+                })
+                .collect()
+        });
+    }
+}
+
 impl Simulation for OdeSimulation {
     fn kind(&self) -> &'static str {
         "ode"
@@ -215,7 +239,11 @@ impl Simulation for OdeSimulation {
         }
         let outcome = solver
             .solve(&mut system, self.t0, self.initial, self.t_end, &mut forward)
-            .map_err(|e| solve_failure(&e, &self.variables, start))?;
+            .map_err(|e| {
+                let mut failure = solve_failure(&e, &self.variables, start);
+                self.explain(&mut failure, events);
+                failure
+            })?;
         Ok(RunEnd {
             t: outcome.t,
             state: outcome.y.as_slice().to_vec(),

@@ -6,17 +6,16 @@
 
 use std::ops::Range;
 
-use varmass::integrate::OdeSystem;
+use varmass::integrate::{DynState, OdeSystem, State};
 use varmass::math::Vec3;
 use varmass::model::{
     Condition, Dimension, Model, ModelError, Particle, ParticleSystem, StreamKind, Watch,
 };
 
 use crate::error::{InputError, SolveFailure};
-
-use crate::kinds::laws;
 use crate::kinds::model::ModelRunner;
 use crate::kinds::refusal;
+use crate::kinds::{laws, non_finite};
 use crate::output::summary::{Summary, TEXT_DIGITS};
 use crate::output::{format_number, format_rounded};
 use crate::scenario::reader::{Node, Result, Table};
@@ -326,6 +325,89 @@ impl ParticleSimulation {
     }
 }
 
+impl ParticleSimulation {
+    /// The key of stream `k`'s `field` (`rate`, `velocity`) as the file
+    /// writes it: a particle's stream, a rocket's stage (its `burn` and
+    /// exhaust), the chain's pick-up.
+    fn stream_key(&self, k: usize, field: &str) -> String {
+        match self.kind {
+            "particle" => format!("particle.streams[{k}].{field}"),
+            "rocket" if field == "rate" => format!("rocket.stages[{k}].burn"),
+            "rocket" => format!("rocket.stages[{k}].exhaust_speed"),
+            kind => kind.to_string(),
+        }
+    }
+
+    /// Names the streams and forces that are not finite where a solve
+    /// failed so, and a mass that is not positive (a cold path; see
+    /// [`non_finite::explain`]).
+    fn explain(&self, failure: &mut SolveFailure) {
+        let mut system = self.system().clone();
+        let derivative = |t: f64, y: &[f64]| -> Vec<f64> {
+            match DynState::from_slice(y) {
+                Ok(state) => {
+                    let mut dydt = state;
+                    system.rhs(t, &state, &mut dydt);
+                    dydt.as_slice().to_vec()
+                }
+                Err(_) => vec![f64::NAN],
+            }
+        };
+        let direction = if self.span.1 >= self.span.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        non_finite::explain(failure, direction, derivative, |t, y| {
+            let system = self.system();
+            let Ok(state) = DynState::from_slice(y) else {
+                return Vec::new();
+            };
+            let kin = system.kinematics(t, &state);
+            let mut found = Vec::new();
+            if !(kin.mass_kg > 0.0 && kin.mass_kg.is_finite()) {
+                found.push(format!(
+                    "the mass `m` is {} kg, so the acceleration F / m is not finite",
+                    format_number(kin.mass_kg)
+                ));
+            }
+            let vector = |v: Vec3| {
+                (!v.iter().all(|c| c.is_finite())).then(|| {
+                    let parts: Vec<String> = v.iter().map(|c| format_number(*c)).collect();
+                    format!("[{}]", parts.join(", "))
+                })
+            };
+            for (k, stream) in system.config().streams.iter().enumerate() {
+                let q = system.stream_rate_kg_s(k, &kin);
+                if let Some(v) = non_finite::not_finite(q) {
+                    found.push(format!(
+                        "`{}` (stream \"{}\") gives a rate of {v} kg/s",
+                        self.stream_key(k, "rate"),
+                        stream.name
+                    ));
+                } else if q != 0.0 {
+                    if let Some(v) = vector(stream.velocity.relative_m_s(&kin)) {
+                        found.push(format!(
+                            "`{}` (stream \"{}\") gives a velocity of {v} m/s",
+                            self.stream_key(k, "velocity"),
+                            stream.name
+                        ));
+                    }
+                }
+            }
+            for (f, force) in system.config().forces.iter().enumerate() {
+                if let Some(v) = vector(force.force_n(&kin)) {
+                    found.push(format!(
+                        "`{}.forces[{f}]` gives a force of {v} N",
+                        self.kind
+                    ));
+                }
+            }
+            found
+        });
+    }
+}
+
 impl Simulation for ParticleSimulation {
     fn kind(&self) -> &'static str {
         self.kind
@@ -423,5 +505,9 @@ impl Simulation for ParticleSimulation {
     ) -> std::result::Result<RunEnd, SolveFailure> {
         self.runner
             .run(self.span.1, &self.variables, settings, events, observer)
+            .map_err(|mut failure| {
+                self.explain(&mut failure);
+                failure
+            })
     }
 }
