@@ -477,3 +477,22 @@ reservoir = 50.0
         &["`particle.forces[0]` gives a force of [0, 0, NaN] N"],
     );
 }
+
+#[test]
+fn a_drag_with_a_formula_coefficient_publishes_its_force_and_dynamic_pressure() {
+    let text = DRAG.replace(
+        "FORCE",
+        "type = \"drag\"\ndrag_coefficient = \"0.3 + 0.1 * abs(v) / 340\"\narea = 0.05\ndensity = 1.225",
+    );
+    let s = summary("cd-quantities", &text);
+    let initial = &s["initial"]["diagnostics"];
+    // At 300 m/s: q = 1/2 rho v^2, and the drag is -q Cd A.
+    let q = 0.5 * 1.225 * 300.0 * 300.0;
+    assert!(
+        relative(initial["dynamic_pressure"].as_f64().unwrap(), q) < 1e-12,
+        "{initial}"
+    );
+    let cd = 0.3 + 0.1 * 300.0 / 340.0;
+    let force = initial["force_drag"].as_f64().unwrap();
+    assert!(relative(force, -q * cd * 0.05) < 1e-12, "{force}");
+}

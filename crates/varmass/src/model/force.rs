@@ -246,7 +246,7 @@ impl Force {
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::UniformGravity { .. } | Self::InverseSquareGravity { .. } => "gravity",
-            Self::Drag { .. } => "drag",
+            Self::Drag { .. } | Self::VariableDrag { .. } => "drag",
             _ => "force",
         }
     }

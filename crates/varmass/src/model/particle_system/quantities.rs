@@ -53,7 +53,7 @@ impl ParticleSystem {
         self.config
             .forces
             .iter()
-            .position(|f| matches!(f, Force::Drag { .. }))
+            .position(|f| matches!(f, Force::Drag { .. } | Force::VariableDrag { .. }))
     }
 
     pub(super) fn quantity_specs(&self) -> Vec<QuantitySpec> {
@@ -142,6 +142,9 @@ impl ParticleSystem {
         }
         if let Some(i) = self.first_drag() {
             if let Force::Drag {
+                density, wind_m_s, ..
+            }
+            | Force::VariableDrag {
                 density, wind_m_s, ..
             } = &self.config.forces[i]
             {
