@@ -17,6 +17,7 @@ mod convergence_orders;
 mod drum_rope;
 mod engine_edge_cases;
 mod event_location;
+mod library_api;
 mod meshcherskiy_particle;
 mod output_sampling;
 mod phase_driver_edge_cases;

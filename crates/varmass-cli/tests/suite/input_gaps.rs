@@ -2,11 +2,9 @@
 //! documentation promises that were refused, refusals that read as wrong,
 //! and outputs that were missing or unhelpful.
 
-mod common;
-
 use serde_json::Value;
 
-use common::{place, relative, scratch, varmass_in, Ran};
+use crate::common::{place, relative, scratch, varmass_in, Ran};
 
 /// Writes `text` as `s.toml` in a scratch folder and runs `varmass` with
 /// `args` followed by the file's name.
@@ -49,7 +47,7 @@ fn event<'a>(summary: &'a Value, name: &str) -> &'a Value {
 /// with every one of `needles` in the message.
 fn refused(text: &str, at: &str, needles: &[&str]) {
     let (line, column) = place(text, at);
-    common::refused_at("gaps-refused", text, line, column, needles);
+    crate::common::refused_at("gaps-refused", text, line, column, needles);
 }
 
 /// A disc on a fixed axis whose tank of 2 kg two constant jets without a
