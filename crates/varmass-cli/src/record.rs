@@ -10,7 +10,7 @@ use anyhow::{Context as _, Result};
 use crate::output::csv::CsvWriter;
 use crate::output::labelled;
 use crate::output::plot::{self, Panel, Thinned};
-use crate::output::summary::{self, EventEntry, FinalEntry, Summary};
+use crate::output::summary::{self, EventEntry, FinalEntry, InitialEntry, Summary};
 use crate::progress::Progress;
 use crate::scenario::{Diagnostic, PlotFormat, Scenario};
 use crate::simulation::{Quantity, RunEnd, RunObserver, Scope};
@@ -45,6 +45,8 @@ pub struct Recorder {
     /// Which columns of `row` are plotted, and their samples.
     plot: Option<(Vec<usize>, Thinned)>,
     events: Vec<EventEntry>,
+    /// The first sample: the start of the run.
+    initial: Option<InitialEntry>,
     progress: Progress,
     /// Time of the last sample written.
     last_t: Option<f64>,
@@ -115,6 +117,7 @@ impl Recorder {
             csv,
             plot,
             events: Vec::new(),
+            initial: None,
             progress,
             last_t: None,
         })
@@ -158,6 +161,7 @@ impl Recorder {
             scenario: scenario.name.clone(),
             kind: scenario.simulation.kind().to_string(),
             units: summary::units(&all),
+            initial: self.initial.clone(),
             events: self.events.clone(),
             end: FinalEntry {
                 t: end.t,
@@ -254,6 +258,15 @@ impl RunObserver for Recorder {
 
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.progress.update(t);
+        if self.initial.is_none() {
+            // The start (once per run: not in the step loop's steady state).
+            self.diagnose(t, state, quantities);
+            self.initial = Some(InitialEntry {
+                t,
+                state: summary::values(&self.variables, state),
+                diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
+            });
+        }
         if self.csv.is_none() && self.plot.is_none() {
             return;
         }
@@ -275,7 +288,15 @@ impl RunObserver for Recorder {
         }
     }
 
+    /// An event's state as the model's change there leaves it for masses:
+    /// a mass (a state variable in kg) that the event's location left a
+    /// hair below zero, such as an element that empties at the event
+    /// (−2.7e-15 kg), is shown as 0, as the final state shows it after the
+    /// model's change (which clamps it). See [`settle_round_off_masses`].
     fn event(&mut self, name: &str, t: f64, state: &[f64], quantities: &[f64]) {
+        let mut state = state.to_vec();
+        settle_round_off_masses(&self.variables, &mut state);
+        let state = state.as_slice();
         self.diagnose(t, state, quantities);
         self.events.push(EventEntry {
             name: name.to_string(),
@@ -283,5 +304,25 @@ impl RunObserver for Recorder {
             state: summary::values(&self.variables, state),
             diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
         });
+    }
+}
+
+/// Sets to 0 the masses (state variables in kg) that are negative by no
+/// more than round-off: 1e-12 of the largest mass in the state (at least
+/// 1 kg), the threshold at which the library's models count an element as
+/// empty. A mass further below zero is left as it is, to be seen.
+pub fn settle_round_off_masses(variables: &[Quantity], state: &mut [f64]) {
+    let masses = || {
+        variables
+            .iter()
+            .zip(0..state.len())
+            .filter(|(q, _)| q.unit == "kg")
+            .map(|(_, i)| i)
+    };
+    let scale = masses().map(|i| state[i].abs()).fold(1.0, f64::max);
+    for i in masses().collect::<Vec<_>>() {
+        if state[i] < 0.0 && state[i] >= -1e-12 * scale {
+            state[i] = 0.0;
+        }
     }
 }

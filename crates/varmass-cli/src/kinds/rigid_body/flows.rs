@@ -109,21 +109,12 @@ pub fn read_streams(
                 .expected("a [[rigid_body.elements]] entry"));
         }
         let element = element_node.choice(&element_names)?;
-        let el = body
-            .elements
-            .iter()
-            .find(|e| e.name == element)
-            .ok_or_else(|| element_node.error("no such element"))?;
-        let room = match kind {
-            StreamKind::Expel => el.mass_kg,
-            StreamKind::Absorb => el.capacity_kg - el.mass_kg,
-        };
         let rate_node = table.required(
             "rate",
             "{ law = \"constant\", rate = 0.2, duration = 10.0 }",
         )?;
         places.add(format!("{prefix}.rate"), rate_node.span.clone());
-        let rate = read_body_rate(&rate_node, context, names, room)?;
+        let rate = read_body_rate(&rate_node, context, names)?;
         let velocity_node = table.required("velocity", "{ relative = [0, 0, -300] }")?;
         places.add(format!("{prefix}.velocity"), velocity_node.span.clone());
         let point_m = match table.get("point") {
@@ -133,7 +124,7 @@ pub fn read_streams(
             }
             None => Vec3::zeros(),
         };
-        let velocity = read_jet_velocity(&velocity_node, context, names, point_m)?;
+        let velocity = read_jet_velocity(&velocity_node, context, names, point_m, &rate)?;
         let stream = match kind {
             StreamKind::Expel => BodyStream::expel(name, element, rate, velocity, point_m),
             StreamKind::Absorb => BodyStream::absorb(name, element, rate, velocity, point_m),
@@ -144,14 +135,10 @@ pub fn read_streams(
 }
 
 /// A stream's `rate`: the rigid body's `spin` law, any law of
-/// [`laws::read_rate`], or a formula of the body. `room` is what the
-/// element has to give (or take), for a constant rate without a duration.
-fn read_body_rate(
-    node: &Node<'_>,
-    context: &Context<'_>,
-    names: &BodyNames,
-    room_kg: f64,
-) -> Result<BodyRate> {
+/// [`laws::read_rate`], or a formula of the body. A constant rate without
+/// a duration has no end of its own: its element's emptying (or filling)
+/// stops it, whatever the other streams of that element do.
+fn read_body_rate(node: &Node<'_>, context: &Context<'_>, names: &BodyNames) -> Result<BodyRate> {
     if matches!(node.value, toml::de::DeValue::Table(_)) {
         if let Some(law_node) = node.open_table()?.get("law") {
             let mut all: Vec<&str> = laws::RATE_LAWS.iter().map(|(n, _)| *n).collect();
@@ -175,7 +162,7 @@ fn read_body_rate(
         }
     }
     Ok(
-        match laws::read_rate(node, context, &names.namespace, Some(room_kg))? {
+        match laws::read_rate(node, context, &names.namespace, None)? {
             RateSpec::Law(law) => BodyRate::Law(law),
             RateSpec::Formula(formula) => BodyRate::Custom(names.scalar(*formula)),
         },
@@ -184,34 +171,38 @@ fn read_body_rate(
 
 /// A stream's `velocity`: `{ relative = .. }` (body axes, relative to the
 /// body point the mass passes) or `{ absolute = .. }` (inertial), constants
-/// or formulas of the body.
+/// or formulas of the body; with a `thrust` law, a constant relative
+/// velocity of the law's exhaust speed ([`laws::check_thrust_velocity`]).
 fn read_jet_velocity(
     node: &Node<'_>,
     context: &Context<'_>,
     names: &BodyNames,
     point_m: Vec3,
+    rate: &BodyRate,
 ) -> Result<JetVelocity> {
-    Ok(
-        match laws::read_velocity(node, context, &names.namespace, Dimension::Three)? {
-            VelocitySpec::Relative(VectorSpec::Constant(w)) => JetVelocity::Relative(w),
-            VelocitySpec::Absolute(VectorSpec::Constant(u)) => JetVelocity::Absolute(u),
-            VelocitySpec::Relative(VectorSpec::Formulas(f)) => {
-                JetVelocity::RelativeFunction(names.vector(*f))
-            }
-            VelocitySpec::Absolute(VectorSpec::Formulas(f)) => {
-                // w = R^T (u - v_p), the relative velocity the library takes.
-                let absolute = names.vector(*f);
-                JetVelocity::RelativeFunction(std::sync::Arc::new(move |k| {
-                    k.rotation.transpose() * (absolute(k) - k.point_velocity_m_s(&point_m))
-                }))
-            }
-            VelocitySpec::AlongVelocity { .. } => {
-                return Err(node
-                    .error("`along_velocity` is a particle's stream velocity")
-                    .expected("`{ relative = [x, y, z] }` (body axes) or `{ absolute = [x, y, z] }` (inertial)"))
-            }
-        },
-    )
+    let spec = laws::read_velocity(node, context, &names.namespace, Dimension::Three)?;
+    if let BodyRate::Law(law) = rate {
+        laws::check_thrust_velocity(law, &spec, node)?;
+    }
+    Ok(match spec {
+        VelocitySpec::Relative(VectorSpec::Constant(w)) => JetVelocity::Relative(w),
+        VelocitySpec::Absolute(VectorSpec::Constant(u)) => JetVelocity::Absolute(u),
+        VelocitySpec::Relative(VectorSpec::Formulas(f)) => {
+            JetVelocity::RelativeFunction(names.vector(*f))
+        }
+        VelocitySpec::Absolute(VectorSpec::Formulas(f)) => {
+            // w = R^T (u - v_p), the relative velocity the library takes.
+            let absolute = names.vector(*f);
+            JetVelocity::RelativeFunction(std::sync::Arc::new(move |k| {
+                k.rotation.transpose() * (absolute(k) - k.point_velocity_m_s(&point_m))
+            }))
+        }
+        VelocitySpec::AlongVelocity { .. } => return Err(node
+            .error("`along_velocity` is a particle's stream velocity")
+            .expected(
+                "`{ relative = [x, y, z] }` (body axes) or `{ absolute = [x, y, z] }` (inertial)",
+            )),
+    })
 }
 
 /// Reads `[[rigid_body.moments]]` (absent means none).
