@@ -22,6 +22,10 @@ pub const UNARY_FUNCTIONS: &[&str] = &[
 /// Functions of two arguments, written `min(a, b)`.
 pub const BINARY_FUNCTIONS: &[&str] = &["min", "max", "atan2"];
 
+/// Words of conditions and the conditional itself: `if(condition, a, b)`,
+/// comparisons joined by `and`, `or`, `not`. None can name a value.
+pub const KEYWORDS: &[&str] = &["if", "and", "or", "not"];
+
 /// Named constants.
 pub const CONSTANTS: &[&str] = &["PI", "E", "e", "TAU", "π", "τ"];
 
@@ -39,7 +43,7 @@ pub struct Problem {
 }
 
 impl Problem {
-    fn new(span: Range<usize>, message: impl Into<String>) -> Self {
+    pub(crate) fn new(span: Range<usize>, message: impl Into<String>) -> Self {
         Self {
             span,
             message: message.into(),
@@ -48,34 +52,69 @@ impl Problem {
         }
     }
 
-    fn expected(mut self, expected: impl Into<String>) -> Self {
+    pub(crate) fn expected(mut self, expected: impl Into<String>) -> Self {
         self.expected = Some(expected.into());
         self
     }
 
-    fn help(mut self, help: Option<String>) -> Self {
+    pub(crate) fn help(mut self, help: Option<String>) -> Self {
         self.help = help;
         self
     }
 }
 
+/// A comparison of two values, in the condition of an `if`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind {
+pub enum Comparison {
+    /// `<`
+    Less,
+    /// `<=`
+    LessEqual,
+    /// `>`
+    Greater,
+    /// `>=`
+    GreaterEqual,
+    /// `==`
+    Equal,
+    /// `!=`
+    NotEqual,
+}
+
+impl Comparison {
+    /// As written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Less => "<",
+            Self::LessEqual => "<=",
+            Self::Greater => ">",
+            Self::GreaterEqual => ">=",
+            Self::Equal => "==",
+            Self::NotEqual => "!=",
+        }
+    }
+}
+
+/// What a token is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
     Number,
     Name,
     Operator(char),
+    Compare(Comparison),
     Open,
     Close,
     Comma,
 }
 
+/// A token of a formula, with its byte range.
 #[derive(Debug, Clone)]
-struct Token {
-    kind: Kind,
-    span: Range<usize>,
+pub(crate) struct Token {
+    pub(crate) kind: Kind,
+    pub(crate) span: Range<usize>,
 }
 
-fn tokenize(text: &str) -> Result<Vec<Token>, Problem> {
+/// Splits `text` into tokens, refusing a character no formula has.
+pub(crate) fn tokenize(text: &str) -> Result<Vec<Token>, Problem> {
     let mut tokens = Vec::new();
     let bytes: Vec<(usize, char)> = text.char_indices().collect();
     let mut i = 0;
@@ -87,39 +126,69 @@ fn tokenize(text: &str) -> Result<Vec<Token>, Problem> {
             i += 1;
             continue;
         }
-        let kind =
-            if c.is_ascii_digit() || (c == '.' && digit_at(i + 1)) {
+        let kind = if c.is_ascii_digit() || (c == '.' && digit_at(i + 1)) {
+            while digit_at(i) {
+                i += 1;
+            }
+            if bytes.get(i).is_some_and(|&(_, c)| c == '.') {
+                i += 1;
                 while digit_at(i) {
                     i += 1;
                 }
-                if bytes.get(i).is_some_and(|&(_, c)| c == '.') {
-                    i += 1;
+            }
+            if bytes.get(i).is_some_and(|&(_, c)| c == 'e' || c == 'E') {
+                let sign =
+                    usize::from(bytes.get(i + 1).is_some_and(|&(_, c)| c == '+' || c == '-'));
+                if digit_at(i + 1 + sign) {
+                    i += 1 + sign;
                     while digit_at(i) {
                         i += 1;
                     }
                 }
-                if bytes.get(i).is_some_and(|&(_, c)| c == 'e' || c == 'E') {
-                    let sign =
-                        usize::from(bytes.get(i + 1).is_some_and(|&(_, c)| c == '+' || c == '-'));
-                    if digit_at(i + 1 + sign) {
-                        i += 1 + sign;
-                        while digit_at(i) {
-                            i += 1;
-                        }
-                    }
+            }
+            Kind::Number
+        } else if c.is_alphabetic() || c == '_' {
+            while bytes
+                .get(i)
+                .is_some_and(|&(_, c)| c.is_alphanumeric() || c == '_')
+            {
+                i += 1;
+            }
+            Kind::Name
+        } else {
+            i += 1;
+            let followed_by_equals = bytes.get(i).is_some_and(|&(_, c)| c == '=');
+            let comparison = match (c, followed_by_equals) {
+                ('<', false) => Some(Comparison::Less),
+                ('<', true) => Some(Comparison::LessEqual),
+                ('>', false) => Some(Comparison::Greater),
+                ('>', true) => Some(Comparison::GreaterEqual),
+                ('=', true) => Some(Comparison::Equal),
+                ('!', true) => Some(Comparison::NotEqual),
+                ('=' | '!', false) => {
+                    return Err(Problem::new(
+                        start..end_of(i),
+                        format!("unexpected character `{c}` in the formula"),
+                    )
+                    .expected(if c == '=' {
+                        "`==` to compare two values, in the condition of `if(condition, a, b)`"
+                    } else {
+                        "`!=` (or `not`) in the condition of `if(condition, a, b)`"
+                    }))
                 }
-                Kind::Number
-            } else if c.is_alphabetic() || c == '_' {
-                while bytes
-                    .get(i)
-                    .is_some_and(|&(_, c)| c.is_alphanumeric() || c == '_')
-                {
+                _ => None,
+            };
+            if let Some(comparison) = comparison {
+                if followed_by_equals {
                     i += 1;
                 }
-                Kind::Name
-            } else {
-                i += 1;
-                match c {
+                tokens.push(Token {
+                    kind: Kind::Compare(comparison),
+                    span: start..end_of(i),
+                });
+                continue;
+            }
+            match c {
                     '+' | '-' | '*' | '/' | '^' => Kind::Operator(c),
                     '(' => Kind::Open,
                     ')' => Kind::Close,
@@ -129,10 +198,10 @@ fn tokenize(text: &str) -> Result<Vec<Token>, Problem> {
                         format!("unexpected character `{c}` in the formula"),
                     )
                     .expected(
-                        "numbers, names, + - * / ^, parentheses, or a comma between two arguments",
+                        "numbers, names, + - * / ^, parentheses, a comma between two arguments, or a comparison (< <= > >= == !=) in the condition of `if`",
                     )),
                 }
-            };
+        };
         tokens.push(Token {
             kind,
             span: start..end_of(i),
@@ -202,6 +271,9 @@ pub fn check(
                     } else {
                         None
                     };
+                    if KEYWORDS.contains(&word) {
+                        return Err(keyword_outside_condition(word, token.span.clone()));
+                    }
                     if let Some(arity) = arity {
                         if !next_is_open {
                             let example = if arity == 1 {
@@ -276,6 +348,9 @@ pub fn check(
                             .expected("a number, a name or `(`"),
                     )
                 }
+                Kind::Compare(comparison) => {
+                    return Err(comparison_outside_condition(comparison, token.span.clone()))
+                }
             }
         } else {
             match token.kind {
@@ -328,6 +403,12 @@ pub fn check(
                     minus_before_operand = None;
                     expect_operand = true;
                 }
+                Kind::Compare(comparison) => {
+                    return Err(comparison_outside_condition(comparison, token.span.clone()))
+                }
+                Kind::Name if KEYWORDS.contains(&word) => {
+                    return Err(keyword_outside_condition(word, token.span.clone()));
+                }
                 Kind::Number | Kind::Name | Kind::Open => {
                     let previous = &text[tokens[index - 1].span.clone()];
                     return Err(Problem::new(
@@ -349,6 +430,28 @@ pub fn check(
             .expected("a number or a name after the operator"));
     }
     Ok(names)
+}
+
+/// A comparison met where a value is computed.
+fn comparison_outside_condition(comparison: Comparison, span: Range<usize>) -> Problem {
+    Problem::new(
+        span,
+        format!(
+            "a comparison (`{}`) is not a value: it can only be the condition of `if(condition, a, b)`",
+            comparison.symbol()
+        ),
+    )
+    .expected("a value here, or the comparison inside `if`, e.g. `if(x > 0, 1, 0)`")
+}
+
+/// `and`, `or`, `not` (or a stray `if`) met where a value is computed.
+fn keyword_outside_condition(word: &str, span: Range<usize>) -> Problem {
+    let message = if word == "if" {
+        "`if` needs its arguments in parentheses".to_string()
+    } else {
+        format!("`{word}` combines comparisons: it can only be in the condition of `if(condition, a, b)`")
+    };
+    Problem::new(span, message).expected("`if(condition, a, b)`, e.g. `if(x > 0 and v < 0, 1, 0)`")
 }
 
 #[cfg(test)]
@@ -396,6 +499,19 @@ mod tests {
         assert_eq!(problem_at("min(x)").0, 3..6);
         assert_eq!(problem_at("sin(x, v)").0, 5..6);
         assert_eq!(problem_at("   ").1, "the formula is empty");
+    }
+
+    #[test]
+    fn issue_9_lint_refuses_comparisons_and_keywords_outside_if() {
+        let (span, message) = problem_at("x + (v <= 2)");
+        assert_eq!(span, 7..9);
+        assert!(message.contains("`<=`"), "{message}");
+        assert_eq!(problem_at("x > 1").0, 2..3);
+        assert_eq!(problem_at("x and v").0, 2..5);
+        assert_eq!(problem_at("not x").0, 0..3);
+        assert_eq!(problem_at("x = 1").0, 2..3);
+        assert_eq!(problem_at("x ! 1").0, 2..3);
+        assert_eq!(problem_at("x != 1").0, 2..4);
     }
 
     #[test]
