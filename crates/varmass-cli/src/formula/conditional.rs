@@ -227,15 +227,18 @@ fn matching_close(tokens: &[Token], open: usize, end: usize) -> Option<usize> {
 const CONDITION_EXAMPLE: &str =
     "a comparison such as `x > 0`, `t <= t_burn` or `v != 0`, or comparisons joined by `and`, `or`, `not`";
 
-/// Parses the condition in tokens `range` (not empty).
+/// Parses the condition in tokens `range` (not empty), of an `if` nested
+/// `depth` deep, inside `groups` levels of `and`, `or`, `not` and
+/// parentheses.
 fn condition(
     text: &str,
     tokens: &[Token],
     range: Range<usize>,
     namespace: &Namespace,
     depth: usize,
+    groups: usize,
 ) -> Result<Condition, Problem> {
-    if depth > MAX_DEPTH {
+    if groups > MAX_DEPTH {
         return Err(Problem::new(
             text_range(tokens, &range),
             format!("conditions nested more than {MAX_DEPTH} deep"),
@@ -270,9 +273,9 @@ fn condition(
         }
         let mut pieces = pieces.into_iter();
         let first = pieces.next().expect("at least two pieces");
-        let mut joined = condition(text, tokens, first, namespace, depth + 1)?;
+        let mut joined = condition(text, tokens, first, namespace, depth, groups + 1)?;
         for piece in pieces {
-            let right = condition(text, tokens, piece, namespace, depth + 1)?;
+            let right = condition(text, tokens, piece, namespace, depth, groups + 1)?;
             joined = join(Box::new(joined), Box::new(right));
         }
         return Ok(joined);
@@ -290,7 +293,8 @@ fn condition(
             tokens,
             range.start + 1..range.end,
             namespace,
-            depth + 1,
+            depth,
+            groups + 1,
         )?;
         return Ok(Condition::Not(Box::new(inner)));
     }
@@ -299,7 +303,7 @@ fn condition(
     {
         let inside = range.start + 1..range.end - 1;
         if !inside.is_empty() && is_condition(tokens, text, &inside) {
-            return condition(text, tokens, inside, namespace, depth + 1);
+            return condition(text, tokens, inside, namespace, depth, groups + 1);
         }
     }
     let mut level = 0usize;
@@ -345,9 +349,9 @@ fn condition(
         .expected("a comparison such as `x > 0`"));
     }
     Ok(Condition::Compare {
-        left: compile_part(text, tokens, &(range.start..at), namespace, depth + 1)?,
+        left: compile_part(text, tokens, &(range.start..at), namespace, depth)?,
         comparison,
-        right: compile_part(text, tokens, &(at + 1..range.end), namespace, depth + 1)?,
+        right: compile_part(text, tokens, &(at + 1..range.end), namespace, depth)?,
     })
 }
 
@@ -364,7 +368,7 @@ impl Conditional {
     ) -> Result<Self, Problem> {
         let [condition_tokens, then_tokens, otherwise_tokens] = call.arguments.clone();
         Ok(Self {
-            condition: condition(text, tokens, condition_tokens, namespace, depth + 1)?,
+            condition: condition(text, tokens, condition_tokens, namespace, depth + 1, 0)?,
             then: compile_part(text, tokens, &then_tokens, namespace, depth + 1)?,
             otherwise: compile_part(text, tokens, &otherwise_tokens, namespace, depth + 1)?,
         })
