@@ -12,7 +12,7 @@ use crate::output::labelled;
 use crate::output::plot::{self, Panel, Thinned};
 use crate::output::summary::{self, EventEntry, FinalEntry, Summary};
 use crate::progress::Progress;
-use crate::scenario::{Diagnostic, PlotFormat, Scenario};
+use crate::scenario::{Diagnostics, PlotFormat, Scenario};
 use crate::simulation::{Quantity, RunEnd, RunObserver, Scope};
 
 /// Most panels in one plot (`[output] plot` may not list more; of the
@@ -35,7 +35,7 @@ pub struct Recorder {
     /// The model's quantities, after the variables in every row.
     quantities: Vec<Quantity>,
     quantity_values: Vec<f64>,
-    diagnostics: Vec<Diagnostic>,
+    diagnostics: Diagnostics,
     diagnostic_quantities: Vec<Quantity>,
     scope: Scope,
     /// Variables then diagnostics, for the current sample.
@@ -59,7 +59,7 @@ impl Recorder {
         let diagnostic_quantities: Vec<Quantity> = quantities
             .iter()
             .cloned()
-            .chain(scenario.diagnostics.iter().map(|d| d.quantity.clone()))
+            .chain(scenario.diagnostics.list.iter().map(|d| d.quantity.clone()))
             .collect();
         let columns: Vec<Quantity> = variables
             .iter()
@@ -121,7 +121,9 @@ impl Recorder {
     }
 
     /// Evaluates the diagnostics at (t, state) with the model's
-    /// `quantities` there into `diagnostic_values` (the quantities first).
+    /// `quantities` there into `diagnostic_values` (the quantities first),
+    /// each once, after those it uses (whose values it reads from its
+    /// slot in the scope).
     fn diagnose(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         let q = self.quantities.len();
         if quantities.len() == q {
@@ -130,18 +132,17 @@ impl Recorder {
             self.quantity_values.fill(f64::NAN);
         }
         self.diagnostic_values[..q].copy_from_slice(&self.quantity_values);
-        if self.diagnostics.is_empty() {
+        let diagnostics = &self.diagnostics;
+        if diagnostics.list.is_empty() {
             return;
         }
         self.scope.set(t, state);
-        self.scope
-            .derived_mut(q)
+        self.scope.derived_mut(q + diagnostics.list.len())[..q]
             .copy_from_slice(&self.quantity_values);
-        for (value, d) in self.diagnostic_values[q..]
-            .iter_mut()
-            .zip(&self.diagnostics)
-        {
-            *value = d.formula.eval(self.scope.values());
+        for &i in &diagnostics.order {
+            let value = diagnostics.list[i].formula.eval(self.scope.values());
+            self.scope.set_slot(diagnostics.first_slot + i, value);
+            self.diagnostic_values[q + i] = value;
         }
     }
 

@@ -199,6 +199,15 @@ impl Scope {
     pub fn values(&self) -> &[f64] {
         &self.values
     }
+
+    /// Sets the value of `slot` (a diagnostic's, once computed); a slot
+    /// beyond the scope is ignored.
+    #[inline]
+    pub fn set_slot(&mut self, slot: usize, value: f64) {
+        if let Some(v) = self.values.get_mut(slot) {
+            *v = value;
+        }
+    }
 }
 
 /// An integral of the scenario (`[integrals]`).

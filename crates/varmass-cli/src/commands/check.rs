@@ -52,7 +52,7 @@ pub fn check(args: &CheckArgs) -> Result<()> {
         counted(scenario.parameters.entries.len(), "parameter"),
         events,
         counted(
-            scenario.diagnostics.len() + scenario.simulation.quantities().len(),
+            scenario.diagnostics.list.len() + scenario.simulation.quantities().len(),
             "diagnostic"
         ),
     ))?;

@@ -48,6 +48,9 @@ pub enum Role {
     Parameter,
     /// A quantity a model computes from the state.
     Derived,
+    /// A diagnostic (`[diagnostics]`, or a kind's own), which other
+    /// diagnostics may use.
+    Diagnostic,
 }
 
 /// The names formulas may use. A name is either bound to a constant (a
@@ -200,6 +203,7 @@ impl Namespace {
             (Role::State, "state variables"),
             (Role::Parameter, "parameters"),
             (Role::Derived, "derived quantities"),
+            (Role::Diagnostic, "diagnostics"),
         ] {
             let names = self.names_with_role(role);
             if !names.is_empty() {
@@ -220,6 +224,7 @@ fn role_name(role: Role) -> &'static str {
         Role::State => "a state variable",
         Role::Parameter => "a parameter",
         Role::Derived => "a derived quantity",
+        Role::Diagnostic => "a diagnostic",
     }
 }
 

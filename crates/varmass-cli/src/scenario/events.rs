@@ -424,42 +424,146 @@ impl Diagnostic {
     }
 }
 
-/// Reads `[diagnostics]` (absent means none). `taken` are the names of the
-/// state variables and the model's own outputs.
+/// A scenario's diagnostics, the kind's own first, with the order in which
+/// they are evaluated: each after the diagnostics it uses.
+#[derive(Debug, Clone, Default)]
+pub struct Diagnostics {
+    /// The diagnostics, in output order (the kind's, then the file's).
+    pub list: Vec<Diagnostic>,
+    /// Indices into `list`, each after those its formula uses.
+    pub order: Vec<usize>,
+    /// The slot of `list[0]` in the values; diagnostic `i` has slot
+    /// `first_slot + i`, after the model's quantities.
+    pub first_slot: usize,
+}
+
+/// One `[diagnostics]` entry before its formula is compiled.
+struct PendingDiagnostic<'a> {
+    name: &'a str,
+    key_span: std::ops::Range<usize>,
+    formula: Node<'a>,
+    unit: String,
+}
+
+/// Reads `[diagnostics]` (absent means none) after the kind's `own`
+/// diagnostics. `taken` are the names of the state variables and the
+/// model's own outputs. A diagnostic's formula may name other diagnostics
+/// (each has a slot after the namespace's, in list order); they are
+/// evaluated in dependency order, and a cycle is refused at the key of the
+/// diagnostic that closes it.
 pub fn read_diagnostics(
     table: Option<Table<'_>>,
     namespace: &Namespace,
     taken: &[&str],
-) -> Result<Vec<Diagnostic>> {
-    let Some(table) = table else {
-        return Ok(Vec::new());
+    own: Vec<Diagnostic>,
+) -> Result<Diagnostics> {
+    let first_slot = namespace.len();
+    let mut scope = namespace.clone();
+    let name_slot = |scope: &mut Namespace, name: &str| {
+        // A parameter of the same name wins (as over a model quantity):
+        // the diagnostic keeps its slot but formulas cannot name it.
+        if scope.contains(name) || scope.push(name, Role::Diagnostic).is_err() {
+            scope.reserve_slot();
+        }
     };
-    let mut diagnostics: Vec<Diagnostic> = Vec::new();
-    for (name, key_span, node) in table.entries() {
-        if let Err(why) = crate::formula::check_name(name) {
-            return Err(table.source.error(key_span, why));
-        }
-        if taken.contains(&name) || namespace.slot(name).is_some() {
-            return Err(table
-                .source
-                .error(key_span, format!("the name `{name}` is already used"))
-                .expected("a diagnostic name different from the variables and parameters"));
-        }
-        let (formula_node, unit) = match node.value {
-            toml::de::DeValue::Table(_) => {
-                let t = node.table(DIAGNOSTIC_KEYS)?;
-                let unit = match t.get("unit") {
-                    Some(u) => u.label()?.to_string(),
-                    None => String::new(),
-                };
-                (t.required("formula", "\"<formula>\"")?, unit)
+    for d in &own {
+        name_slot(&mut scope, &d.quantity.name);
+    }
+    let mut pending: Vec<PendingDiagnostic<'_>> = Vec::new();
+    if let Some(table) = &table {
+        for (name, key_span, node) in table.entries() {
+            if let Err(why) = crate::formula::check_name(name) {
+                return Err(table.source.error(key_span, why));
             }
-            _ => (node, String::new()),
-        };
-        diagnostics.push(Diagnostic {
-            quantity: Quantity::new(name, unit),
-            formula: compile_formula(&formula_node, namespace)?,
+            if taken.contains(&name) || namespace.slot(name).is_some() {
+                return Err(table
+                    .source
+                    .error(key_span, format!("the name `{name}` is already used"))
+                    .expected("a diagnostic name different from the variables and parameters"));
+            }
+            let (formula, unit) = match node.value {
+                toml::de::DeValue::Table(_) => {
+                    let t = node.table(DIAGNOSTIC_KEYS)?;
+                    let unit = match t.get("unit") {
+                        Some(u) => u.label()?.to_string(),
+                        None => String::new(),
+                    };
+                    (t.required("formula", "\"<formula>\"")?, unit)
+                }
+                _ => (node, String::new()),
+            };
+            name_slot(&mut scope, name);
+            pending.push(PendingDiagnostic {
+                name,
+                key_span,
+                formula,
+                unit,
+            });
+        }
+    }
+    let mut list = own;
+    let own_count = list.len();
+    for p in &pending {
+        list.push(Diagnostic {
+            quantity: Quantity::new(p.name, p.unit.clone()),
+            formula: compile_formula(&p.formula, &scope)?,
         });
     }
-    Ok(diagnostics)
+    // Depth first, in file order: each diagnostic after those it uses.
+    let uses = |i: usize| -> Vec<usize> {
+        list[i]
+            .formula
+            .slots()
+            .iter()
+            .filter_map(|&s| s.checked_sub(first_slot))
+            .filter(|&j| j < list.len())
+            .collect()
+    };
+    let mut done = vec![false; list.len()];
+    let mut order = Vec::with_capacity(list.len());
+    for start in 0..list.len() {
+        if done[start] {
+            continue;
+        }
+        // (diagnostic, next of its uses to visit)
+        let mut stack: Vec<(usize, usize)> = vec![(start, 0)];
+        while let Some(&mut (i, ref mut next)) = stack.last_mut() {
+            let used = uses(i);
+            if let Some(&j) = used.get(*next) {
+                *next += 1;
+                if done[j] {
+                    continue;
+                }
+                if let Some(at) = stack.iter().position(|&(k, _)| k == j) {
+                    let cycle: Vec<&str> = stack[at..]
+                        .iter()
+                        .map(|&(k, _)| list[k].quantity.name.as_str())
+                        .chain(std::iter::once(list[j].quantity.name.as_str()))
+                        .collect();
+                    // The kind's diagnostics use none: j is the file's.
+                    let Some(p) = j.checked_sub(own_count).and_then(|k| pending.get(k)) else {
+                        continue;
+                    };
+                    return Err(p
+                        .formula
+                        .source
+                        .error(
+                            p.key_span.clone(),
+                            format!("diagnostics depend on each other: {}", cycle.join(" -> ")),
+                        )
+                        .expected("each diagnostic a formula of the state and of other diagnostics, without a cycle"));
+                }
+                stack.push((j, 0));
+            } else {
+                done[i] = true;
+                order.push(i);
+                stack.pop();
+            }
+        }
+    }
+    Ok(Diagnostics {
+        list,
+        order,
+        first_slot,
+    })
 }

@@ -24,7 +24,7 @@ use crate::kinds::{self, KINDS};
 use crate::simulation::{Scope, Simulation, UserEvents};
 use crate::source::Source;
 
-pub use events::Diagnostic;
+pub use events::{Diagnostic, Diagnostics};
 pub use outputs::{OutputSettings, PlotFormat};
 pub use parameters::Parameters;
 use reader::{backquoted_list, quoted_list, Node, Result, Table};
@@ -55,8 +55,9 @@ pub struct Scenario {
     pub parameters: Parameters,
     /// The user's events.
     pub events: UserEvents,
-    /// The user's diagnostics.
-    pub diagnostics: Vec<Diagnostic>,
+    /// The diagnostics (the kind's, then the file's), with their order of
+    /// evaluation.
+    pub diagnostics: Diagnostics,
     /// Integrator settings from the file.
     pub options: Options,
     /// Output settings.
@@ -73,11 +74,12 @@ impl std::fmt::Debug for Scenario {
 }
 
 impl Scenario {
-    /// A scope for the diagnostics: t and the state.
+    /// A scope for the diagnostics: t, the state, the model's quantities
+    /// and a slot for each diagnostic.
     pub fn scope(&self) -> Scope {
         Scope::new(
             self.simulation.variables().len(),
-            self.simulation.quantities().len(),
+            self.simulation.quantities().len() + self.diagnostics.list.len(),
         )
     }
 }
@@ -331,18 +333,18 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
         .iter()
         .map(|q| q.name.as_str())
         .collect();
-    let mut diagnostics = simulation.diagnostics();
+    let own_diagnostics = simulation.diagnostics();
     let taken: Vec<&str> = variable_names
         .iter()
         .copied()
-        .chain(diagnostics.iter().map(|d| d.quantity.name.as_str()))
+        .chain(own_diagnostics.iter().map(|d| d.quantity.name.as_str()))
         .collect();
-    let user_diagnostics = events::read_diagnostics(
+    let diagnostics = events::read_diagnostics(
         top.get("diagnostics").map(|n| n.open_table()).transpose()?,
         &namespace,
         &taken,
+        own_diagnostics.clone(),
     )?;
-    diagnostics.extend(user_diagnostics);
     let options = integrator::read(optional_table("integrator", integrator::KEYS)?)?;
     let output = outputs::read(optional_table("output", outputs::KEYS)?, simulation.span())?;
     if let Some(plot) = &output.plot {
@@ -350,7 +352,7 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
             .iter()
             .copied()
             .chain(quantities.iter().map(|q| q.name.as_str()))
-            .chain(diagnostics.iter().map(|d| d.quantity.name.as_str()))
+            .chain(diagnostics.list.iter().map(|d| d.quantity.name.as_str()))
             .collect();
         for (name, span) in plot.iter().zip(&output.plot_nodes) {
             if !known.contains(&name.as_str()) {

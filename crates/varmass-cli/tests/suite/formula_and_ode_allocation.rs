@@ -27,6 +27,9 @@ fn formulas_evaluate_without_allocating() {
         "k0 * (1 - t / t_burn)",
         "min(x, y) + max(sqrt(abs(z)), 2e-3) * exp(-t) - ln(m) + sin(vx)^2 + cos(vy)",
         "atan2(y, x) + (x^2 + y^2 + z^2)^0.5",
+        // Issue 9: conditionals, nested, and their unused branches.
+        "if(x > 0, 1/x, 0) + if(vz < 0 and t < 3, if(m > 1, m, 2), sqrt(-vz))",
+        "if(not (y >= 2 or z != 3), k0, -k0)",
     ];
     namespace.push_constant("k0", 2.0).unwrap();
     namespace.push_constant("t_burn", 10.0).unwrap();
@@ -44,7 +47,7 @@ fn formulas_evaluate_without_allocating() {
     }
     let during = allocations() - before;
     assert!(sum.is_finite());
-    assert_eq!(during, 0, "{during} allocations in 4000 evaluations");
+    assert_eq!(during, 0, "{during} allocations in 6000 evaluations");
 
     // A formula longer than exmex's 32 operands on the stack allocates:
     // measured here, documented in docs/scenarios.md.
