@@ -124,10 +124,11 @@ pub(crate) struct Conditional {
 /// The condition of an `if`.
 #[derive(Debug, Clone)]
 enum Condition {
+    /// `sides[0] comparison sides[1]` (boxed: a formula is much larger
+    /// than the other variants).
     Compare {
-        left: Formula,
+        sides: Box<[Formula; 2]>,
         comparison: Comparison,
-        right: Formula,
     },
     Not(Box<Condition>),
     And(Box<Condition>, Box<Condition>),
@@ -349,9 +350,11 @@ fn condition(
         .expected("a comparison such as `x > 0`"));
     }
     Ok(Condition::Compare {
-        left: compile_part(text, tokens, &(range.start..at), namespace, depth)?,
+        sides: Box::new([
+            compile_part(text, tokens, &(range.start..at), namespace, depth)?,
+            compile_part(text, tokens, &(at + 1..range.end), namespace, depth)?,
+        ]),
         comparison,
-        right: compile_part(text, tokens, &(at + 1..range.end), namespace, depth)?,
     })
 }
 
@@ -397,12 +400,8 @@ impl Condition {
     /// Whether the condition holds; `None` when a comparison has a NaN side.
     fn holds(&self, values: &[f64]) -> Option<bool> {
         match self {
-            Self::Compare {
-                left,
-                comparison,
-                right,
-            } => {
-                let (a, b) = (left.eval(values), right.eval(values));
+            Self::Compare { sides, comparison } => {
+                let (a, b) = (sides[0].eval(values), sides[1].eval(values));
                 if a.is_nan() || b.is_nan() {
                     return None;
                 }
@@ -429,9 +428,10 @@ impl Condition {
 
     fn collect_slots(&self, slots: &mut Vec<usize>) {
         match self {
-            Self::Compare { left, right, .. } => {
-                slots.extend_from_slice(left.slots());
-                slots.extend_from_slice(right.slots());
+            Self::Compare { sides, .. } => {
+                for side in sides.iter() {
+                    slots.extend_from_slice(side.slots());
+                }
             }
             Self::Not(inner) => inner.collect_slots(slots),
             Self::And(a, b) | Self::Or(a, b) => {

@@ -301,7 +301,7 @@ fn placeholder(index: usize, length: usize, text: &str, namespace: &Namespace) -
         if name.len() > length {
             return None;
         }
-        name.extend(std::iter::repeat_n('_', length - name.len()));
+        name.push_str(&"_".repeat(length - name.len()));
         (!namespace.contains(&name) && !text.contains(&name)).then_some(name)
     })
 }
