@@ -19,6 +19,7 @@ mod drum_kind;
 mod error_key_positions;
 mod event_names;
 mod formula_and_ode_allocation;
+mod formula_conditionals;
 mod interrupted_runs;
 mod message_wording;
 mod model_bridge;

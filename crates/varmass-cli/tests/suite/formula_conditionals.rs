@@ -3,11 +3,9 @@
 //! that use other diagnostics (evaluated in dependency order, a cycle
 //! refused at its key). Every value is checked against one worked by hand.
 
-mod common;
-
 use std::time::Instant;
 
-use common::{place, refused_at, scratch, varmass_in};
+use crate::common::{place, refused_at, scratch, varmass_in};
 use varmass_cli::formula::{Formula, Namespace, Role};
 
 /// Runs `text` with `--json` from a scratch folder; returns the summary.
@@ -304,7 +302,7 @@ fn time_per_eval(text: &str, values: &[f64]) -> f64 {
     best
 }
 
-/// The cost of `if`: `cargo test --release -p varmass-cli --test
+/// The cost of `if`: `cargo test --release -p varmass-cli --test suite
 /// formula_conditionals -- --ignored --nocapture`.
 #[test]
 #[ignore = "a timing, for the record: run with --ignored --nocapture in release"]
