@@ -1,21 +1,33 @@
 //! External forces on a particle (the F of (8.15)-(8.18)), in the inertial
-//! frame with z up, N.
+//! frame, N.
 //!
 //! Gravity acts on the *current* mass m(t). Drag is the quadratic law
 //! F = −½ ρ C_d A |v_air| v_air with v_air = v − wind.
+//!
+//! **Flat Earth and round planet.** [`Force::UniformGravity`] and
+//! [`Force::InverseSquareGravity`] are flat-Earth forces: the ground is the
+//! plane z = 0, z is the altitude and gravity points along −z everywhere.
+//! [`Force::CentralGravity`] is the gravity of a round planet (V.1) in the
+//! planet-centred inertial frame of [`super::planet`]. [`Force::Drag`] is
+//! flat-Earth too (ρ at the altitude z, air at rest apart from the wind)
+//! unless the particle has a [`Planet`](super::Planet): then ρ is taken at
+//! the altitude |r| − R above the sphere and the air turns with the planet
+//! ([`Force::force_about_planet_n`]).
 
 use std::fmt;
 use std::sync::Arc;
 
 use super::error::{finite, non_negative, positive, ModelError};
 use super::kinematics::Kinematics;
+use super::planet::{central_gravity_m_s2, central_potential_j_kg, Planet};
 use super::stream::Table;
 use crate::math::Vec3;
 
 /// A force given as a closure of the body's kinematics; returns N.
 pub type ForceFunction = Arc<dyn Fn(&Kinematics) -> Vec3 + Send + Sync>;
 
-/// Air density against altitude z (m), kg/m³.
+/// Air density against altitude (m), kg/m³: the altitude is z over a flat
+/// Earth, |r| − R above a round planet's sphere.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Density {
     /// The same everywhere.
@@ -76,20 +88,26 @@ impl Density {
 /// One external force.
 #[derive(Clone)]
 pub enum Force {
-    /// Uniform gravity −m g ẑ on the current mass.
+    /// Uniform gravity −m g ẑ on the current mass. Flat-Earth: z is the
+    /// altitude (refused on a particle with a round planet).
     UniformGravity {
         /// g, m/s².
         gravity_m_s2: f64,
     },
     /// Inverse-square gravity over a flat, non-rotating ground:
-    /// −m g0 (R / (R + z))² ẑ.
+    /// −m g0 (R / (R + z))² ẑ. Flat-Earth: z is the altitude and the force
+    /// is always along −z (refused on a particle with a round planet; use
+    /// [`Force::CentralGravity`] there).
     InverseSquareGravity {
         /// g0 at z = 0, m/s².
         surface_gravity_m_s2: f64,
         /// Planet radius R, m.
         radius_m: f64,
     },
-    /// Quadratic drag −½ ρ(z) C_d A |v − wind| (v − wind).
+    /// Quadratic drag −½ ρ(h) C_d A |v_air| v_air. Flat-Earth (no planet
+    /// on the particle): h = z and v_air = v − wind. With a round planet:
+    /// h = |r| − R and v_air = v − ω × r − wind, the air turning with the
+    /// planet and the wind a constant vector in the inertial axes.
     Drag {
         /// Drag coefficient C_d (dimensionless).
         drag_coefficient: f64,
@@ -99,6 +117,19 @@ pub enum Force {
         density: Density,
         /// Wind velocity, m/s.
         wind_m_s: Vec3,
+    },
+    /// The gravity of a round planet (V.1), in the planet-centred inertial
+    /// frame (z along the planet's axis): −m μ r/r³ − m (3/2) J2 μ R²/r⁵
+    /// [x (1 − 5z²/r²), y (1 − 5z²/r²), z (3 − 5z²/r²)], on the current
+    /// mass. Its potential energy is m U, U = −μ/r + μ J2 R² (3z²/r² − 1) /
+    /// (2r³), zero at infinity. Build it with [`Force::central_gravity`].
+    CentralGravity {
+        /// Gravitational parameter μ, m³/s².
+        mu_m3_s2: f64,
+        /// Reference radius R of J2, m.
+        radius_m: f64,
+        /// Second zonal harmonic J2 (0: purely central).
+        j2: f64,
     },
     /// A constant force, N.
     Constant(Vec3),
@@ -126,6 +157,11 @@ impl fmt::Debug for Force {
                 f,
                 "Drag(Cd {drag_coefficient}, A {reference_area_m2}, {density:?})"
             ),
+            Self::CentralGravity {
+                mu_m3_s2,
+                radius_m,
+                j2,
+            } => write!(f, "CentralGravity({mu_m3_s2}, {radius_m}, J2 {j2})"),
             Self::Constant(v) => write!(f, "Constant({v:?})"),
             Self::Custom(_) => write!(f, "Custom(..)"),
         }
@@ -133,6 +169,25 @@ impl fmt::Debug for Force {
 }
 
 impl Force {
+    /// The gravity of `planet` (V.1): [`Force::CentralGravity`] with its μ,
+    /// radius and J2.
+    pub fn central_gravity(planet: &Planet) -> Self {
+        Self::CentralGravity {
+            mu_m3_s2: planet.mu_m3_s2,
+            radius_m: planet.radius_m,
+            j2: planet.j2,
+        }
+    }
+
+    /// Whether the force assumes a flat Earth with z the altitude (uniform
+    /// and inverse-square gravity along −z).
+    pub fn is_flat_earth_gravity(&self) -> bool {
+        matches!(
+            self,
+            Self::UniformGravity { .. } | Self::InverseSquareGravity { .. }
+        )
+    }
+
     /// Checks the parameters; errors name them under `p` (such as `forces[0]`).
     pub(crate) fn validate(&self, p: &str) -> Result<(), ModelError> {
         let vector = |name: &str, v: &Vec3| {
@@ -160,12 +215,22 @@ impl Force {
                 density.validate(&format!("{p}.density"))?;
                 vector("wind_m_s", wind_m_s)
             }
+            Self::CentralGravity {
+                mu_m3_s2,
+                radius_m,
+                j2,
+            } => {
+                positive(format!("{p}.mu_m3_s2"), *mu_m3_s2)?;
+                positive(format!("{p}.radius_m"), *radius_m)?;
+                non_negative(format!("{p}.j2"), *j2)
+            }
             Self::Constant(v) => vector("force_n", v),
             Self::Custom(_) => Ok(()),
         }
     }
 
-    /// The force, N.
+    /// The force, N, over a flat Earth (see the module's note): a drag's
+    /// density at the altitude z, its air at rest apart from the wind.
     #[inline]
     pub fn force_n(&self, k: &Kinematics) -> Vec3 {
         match self {
@@ -187,6 +252,11 @@ impl Force {
                 let rho = density.at_altitude(k.position_m.z);
                 air * (-0.5 * rho * drag_coefficient * reference_area_m2 * air.norm())
             }
+            Self::CentralGravity {
+                mu_m3_s2,
+                radius_m,
+                j2,
+            } => central_gravity_m_s2(*mu_m3_s2, *radius_m, *j2, &k.position_m) * k.mass_kg,
             Self::Constant(v) => *v,
             Self::Custom(f) => f(k),
         }
@@ -195,14 +265,38 @@ impl Force {
     /// The default name of a force of this kind: `gravity`, `drag` or `force`.
     pub fn kind_name(&self) -> &'static str {
         match self {
-            Self::UniformGravity { .. } | Self::InverseSquareGravity { .. } => "gravity",
+            Self::UniformGravity { .. }
+            | Self::InverseSquareGravity { .. }
+            | Self::CentralGravity { .. } => "gravity",
             Self::Drag { .. } => "drag",
             _ => "force",
         }
     }
 
-    /// Potential energy of a conservative force, J (zero at z = 0); `None`
-    /// for forces without a potential.
+    /// The force, N, on a particle over the round `planet`, the position in
+    /// its planet-centred inertial frame: a drag's density is taken at the
+    /// altitude |r| − R (V.3) and its air turns with the planet,
+    /// v_air = v − ω × r − wind; every other force is [`Force::force_n`].
+    #[inline]
+    pub fn force_about_planet_n(&self, k: &Kinematics, planet: &Planet) -> Vec3 {
+        match self {
+            Self::Drag {
+                drag_coefficient,
+                reference_area_m2,
+                density,
+                wind_m_s,
+            } => {
+                let air = k.velocity_m_s - planet.rotation_velocity_m_s(&k.position_m) - wind_m_s;
+                let rho = density.at_altitude(planet.altitude_m(&k.position_m));
+                air * (-0.5 * rho * drag_coefficient * reference_area_m2 * air.norm())
+            }
+            _ => self.force_n(k),
+        }
+    }
+
+    /// Potential energy of a conservative force, J (the flat-Earth forces'
+    /// zero at z = 0, the central gravity's at infinity); `None` for forces
+    /// without a potential.
     pub fn potential_energy_j(&self, k: &Kinematics) -> Option<f64> {
         match self {
             Self::UniformGravity { gravity_m_s2 } => {
@@ -216,6 +310,11 @@ impl Force {
                 let r = radius_m + k.position_m.z;
                 Some(k.mass_kg * surface_gravity_m_s2 * radius_m * (1.0 - radius_m / r))
             }
+            Self::CentralGravity {
+                mu_m3_s2,
+                radius_m,
+                j2,
+            } => Some(k.mass_kg * central_potential_j_kg(*mu_m3_s2, *radius_m, *j2, &k.position_m)),
             Self::Constant(v) => Some(-v.dot(&k.position_m)),
             _ => None,
         }

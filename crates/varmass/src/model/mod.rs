@@ -9,6 +9,9 @@
 //!
 //! - [`Particle`] / [`ParticleSystem`]: the generalized Meshcherskiy
 //!   equation (8.16)/(8.18), in 1-D or 3-D.
+//! - [`Planet`] ([`planet`]): a round planet (central gravity and J2,
+//!   altitude above a sphere, launch sites, osculating orbits) for a 3-D
+//!   particle; without one a particle flies over a flat Earth, z up.
 //! - [`simulate`]: runs a [`Model`] through its events (burnout, staging,
 //!   apogee, impact).
 //!
@@ -23,6 +26,7 @@ mod force;
 mod kinematics;
 mod particle;
 mod particle_system;
+pub mod planet;
 pub mod rigid;
 mod rocket;
 mod simulation;
@@ -39,6 +43,7 @@ pub use force::{Density, Force, ForceFunction};
 pub use kinematics::Kinematics;
 pub use particle::{Condition, Dimension, EventFunction, Particle, Separation, Trigger, Watch};
 pub use particle_system::ParticleSystem;
+pub use planet::{Launch, LaunchSite, OsculatingOrbit, Planet};
 pub use rigid::{RigidBody, RigidBodySystem};
 pub use rocket::{Burn, Exhaust, Rocket, Stage, ThrustDirection, STANDARD_GRAVITY_M_S2};
 pub use simulation::{

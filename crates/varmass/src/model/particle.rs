@@ -7,14 +7,22 @@
 //!   m dv/dt = F − Σ_expelled q w + Σ_absorbed q w,   dm/dt = Σ_absorbed q − Σ_expelled q,
 //!
 //! where F is the sum of the external forces, q >= 0 each stream's rate and
-//! w = u − v its velocity relative to the particle. Frames: inertial, z up.
-//! In 1-D the particle moves on the vertical line: its coordinate `x` is the
-//! height z, and only z components of vectors (forces, stream velocities)
-//! may be non-zero.
+//! w = u − v its velocity relative to the particle. Frames: inertial, z up
+//! over a flat Earth (z is the altitude). In 1-D the particle moves on the
+//! vertical line: its coordinate `x` is the height z, and only z components
+//! of vectors (forces, stream velocities) may be non-zero.
+//!
+//! A 3-D particle may fly about a round [`Planet`] instead
+//! ([`Particle::around`]): its position is then in the planet-centred
+//! inertial frame of [`super::planet`] (z along the planet's axis), the
+//! altitude is |r| − R for a drag's density and for `impact`, a drag's air
+//! turns with the planet, and `apogee` is the radial velocity r·v falling
+//! through zero.
 
 use super::error::{finite, non_negative, positive, ModelError};
 use super::kinematics::Kinematics;
 use super::particle_system::ParticleSystem;
+use super::planet::{Launch, LaunchSite, Planet};
 use super::stream::{MassStream, StreamKind, StreamVelocity};
 use super::Force;
 use crate::math::Vec3;
@@ -72,11 +80,14 @@ pub type EventFunction = Arc<dyn Fn(&Kinematics) -> f64 + Send + Sync>;
 /// A condition to watch for along the trajectory.
 #[derive(Clone)]
 pub enum Condition {
-    /// The vertical velocity falls through zero (the top of the climb).
+    /// The vertical velocity falls through zero (the top of the climb):
+    /// v_z over a flat Earth, the radial velocity r·v/|r| about a round
+    /// planet (the event function is r·v, m²/s).
     Apogee,
-    /// The height falls through the ground level, m.
+    /// The height falls through the ground level, m: z over a flat Earth,
+    /// the altitude |r| − R above a round planet's sphere.
     Impact {
-        /// Ground level z, m.
+        /// Ground level (z, or the altitude above the sphere), m.
         ground_altitude_m: f64,
     },
     /// A time, s.
@@ -176,6 +187,12 @@ pub struct Particle {
     /// (which holds between separations: a dropped part carries its
     /// momentum away).
     pub track_impulse: bool,
+    /// The round planet the particle flies about (3-D only), or `None` for
+    /// a flat Earth with z the altitude. The planet sets the geometry (the
+    /// altitude of a drag's density and of `impact`, the turning air, the
+    /// `apogee`); its gravity is a force of its own,
+    /// [`Force::CentralGravity`], which [`Particle::around`] adds.
+    pub planet: Option<Planet>,
 }
 
 impl Particle {
@@ -210,7 +227,47 @@ impl Particle {
             track_impulse: false,
             force_names: Vec::new(),
             forces_off: Vec::new(),
+            planet: None,
         }
+    }
+
+    /// A 3-D particle about `planet`, launched from `site` at t = 0 (V.2),
+    /// with the planet's gravity (V.1) as its first force. Set
+    /// [`Particle::start_time_s`] with [`Particle::launched_at`] to launch
+    /// later (the site has turned with the planet by then).
+    pub fn around(
+        planet: Planet,
+        site: &LaunchSite,
+        launch: &Launch,
+        mass_kg: f64,
+    ) -> Result<Self, ModelError> {
+        let (position_m, velocity_m_s) = planet.launch_state(site, launch, 0.0)?;
+        let mut p = Self::three_dimensional(position_m, velocity_m_s, mass_kg);
+        p.planet = Some(planet);
+        p.forces.push(Force::central_gravity(&planet));
+        Ok(p)
+    }
+
+    /// Moves the start to `t_s` and puts the particle back at `site` with
+    /// `launch` there (the planet has turned by ω t_s since t = 0); the
+    /// particle must have a planet.
+    pub fn launched_at(
+        mut self,
+        t_s: f64,
+        site: &LaunchSite,
+        launch: &Launch,
+    ) -> Result<Self, ModelError> {
+        let Some(planet) = self.planet else {
+            return Err(ModelError::Inconsistent {
+                parameter: "planet".into(),
+                reason: "a launch site needs a round planet".into(),
+            });
+        };
+        let (position_m, velocity_m_s) = planet.launch_state(site, launch, t_s)?;
+        self.start_time_s = t_s;
+        self.position_m = position_m;
+        self.velocity_m_s = velocity_m_s;
+        Ok(self)
     }
 
     /// Sets the dry mass, kg.
@@ -317,6 +374,9 @@ impl Particle {
         }
         if self.dimension == Dimension::One {
             self.validate_on_line()?;
+        }
+        if let Some(planet) = &self.planet {
+            self.validate_about(planet)?;
         }
         let mut expelled = 0.0;
         for (k, s) in self.streams.iter().enumerate() {
@@ -475,6 +535,35 @@ impl Particle {
                 )?,
                 Condition::Time { time_s } => finite(format!("watches[{w}].time_s"), *time_s)?,
                 _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// A particle about a round planet: 3-D, off the centre, and without
+    /// the flat-Earth gravities.
+    fn validate_about(&self, planet: &Planet) -> Result<(), ModelError> {
+        planet.validate("planet")?;
+        if self.dimension != Dimension::Three {
+            return Err(ModelError::Inconsistent {
+                parameter: "planet".into(),
+                reason: "a round planet needs a particle in 3-D".into(),
+            });
+        }
+        if self.position_m == Vec3::zeros() {
+            return Err(ModelError::Inconsistent {
+                parameter: "position_m".into(),
+                reason: "the particle starts at the planet's centre".into(),
+            });
+        }
+        for (f, force) in self.forces.iter().enumerate() {
+            if force.is_flat_earth_gravity() {
+                return Err(ModelError::Inconsistent {
+                    parameter: format!("forces[{f}]"),
+                    reason: "a flat-Earth gravity (along -z, z the altitude) on a particle \
+                             about a round planet: its gravity is the central gravity"
+                        .into(),
+                });
             }
         }
         Ok(())

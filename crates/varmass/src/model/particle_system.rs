@@ -6,10 +6,19 @@
 //! impulse_z)]`, where transferred_k >= 0 is the mass stream k has moved so
 //! far (kg) and the impulse ∫ (F + Σ momentum fluxes) dt (N s) is present
 //! only when tracked.
+//!
+//! About a round planet (a 3-D particle with [`Particle::planet`]), the
+//! position and velocity are in the planet-centred inertial frame of
+//! [`super::planet`]; the forces are evaluated by
+//! [`Force::force_about_planet_n`](super::Force::force_about_planet_n), and
+//! the system offers the altitude, the downrange distance, the flight-path
+//! angle and the osculating orbit of a state ([`ParticleSystem::altitude_m`]
+//! and the methods after it).
 
 use super::error::ModelError;
 use super::kinematics::Kinematics;
 use super::particle::{Condition, Dimension, Particle, Trigger};
+use super::planet::{flight_path_angle_rad, OsculatingOrbit, Planet};
 use super::simulation::{EventAction, Model};
 use super::stream::{RateLaw, StreamKind};
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
@@ -77,6 +86,11 @@ pub struct ParticleSystem {
     force_factor: Vec<f64>,
     /// Whether some factor is not 1 (the right-hand side then applies them).
     forces_scaled: bool,
+    /// The round planet, if any (a copy of the configuration's).
+    planet: Option<Planet>,
+    /// The starting position in the planet-fixed frame (the launch point
+    /// downrange is measured from), m; zero without a planet.
+    start_fixed_m: Vec3,
 }
 
 impl ParticleSystem {
@@ -170,10 +184,16 @@ impl ParticleSystem {
         let fired = vec![false; events.len()];
         let specs = vec![EventSpec::time(f64::INFINITY, false); events.len()];
         let force_labels = config.force_labels();
+        let planet = config.planet;
+        let start_fixed_m = planet.map_or(Vec3::zeros(), |p| {
+            p.to_planet_fixed(config.start_time_s, &config.position_m)
+        });
         let mut system = Self {
             force_factor: vec![1.0; force_labels.len()],
             forces_scaled: false,
             force_labels,
+            planet,
+            start_fixed_m,
             fired,
             predicted_end_s: vec![None; n],
             specs,
@@ -280,13 +300,19 @@ impl ParticleSystem {
         (0..self.config.forces.len()).fold(Vec3::zeros(), |acc, i| acc + self.force_n(i, kin))
     }
 
-    /// Force `i` as it acts now (times its factor), N.
+    /// Force `i` as it acts now (times its factor), N; about a round planet
+    /// by [`Force::force_about_planet_n`](super::Force::force_about_planet_n).
     #[inline]
     pub fn force_n(&self, i: usize, kin: &Kinematics) -> Vec3 {
+        let force = &self.config.forces[i];
+        let value = || match &self.planet {
+            None => force.force_n(kin),
+            Some(planet) => force.force_about_planet_n(kin, planet),
+        };
         match self.force_factor[i] {
             0.0 => Vec3::zeros(),
-            1.0 => self.config.forces[i].force_n(kin),
-            k => self.config.forces[i].force_n(kin) * k,
+            1.0 => value(),
+            k => value() * k,
         }
     }
 
@@ -337,6 +363,48 @@ impl ParticleSystem {
         accel * kin.mass_kg + kin.velocity_m_s * dm - balance
     }
 
+    /// The round planet, if the particle has one.
+    pub fn planet(&self) -> Option<&Planet> {
+        self.planet.as_ref()
+    }
+
+    /// The altitude at (t, y), m: above the planet's sphere, |r| − R (V.3),
+    /// or the height z over a flat Earth (`x` in 1-D).
+    pub fn altitude_m(&self, t: f64, y: &DynState) -> f64 {
+        let kin = self.kinematics(t, y);
+        match &self.planet {
+            Some(planet) => planet.altitude_m(&kin.position_m),
+            None => kin.position_m.z,
+        }
+    }
+
+    /// The downrange distance at (t, y) from the starting point, m: the
+    /// great-circle distance R θ over the planet's sphere between the
+    /// points under the start and under the particle, both in the
+    /// planet-fixed frame (V.3). `None` without a planet.
+    pub fn downrange_m(&self, t: f64, y: &DynState) -> Option<f64> {
+        let planet = self.planet.as_ref()?;
+        let here = planet.to_planet_fixed(t, &self.kinematics(t, y).position_m);
+        Some(planet.radius_m * super::planet::angle_between_rad(&self.start_fixed_m, &here))
+    }
+
+    /// The flight-path angle γ = asin(r·v/(|r| |v|)) at (t, y) (V.3), rad,
+    /// of the inertial velocity above the local horizontal; `None` without
+    /// a planet.
+    pub fn flight_path_angle_rad(&self, t: f64, y: &DynState) -> Option<f64> {
+        self.planet?;
+        let kin = self.kinematics(t, y);
+        Some(flight_path_angle_rad(&kin.position_m, &kin.velocity_m_s))
+    }
+
+    /// The osculating orbit of the state at (t, y) about the planet's μ
+    /// (V.4); `None` without a planet.
+    pub fn osculating_orbit(&self, t: f64, y: &DynState) -> Option<OsculatingOrbit> {
+        let planet = self.planet.as_ref()?;
+        let kin = self.kinematics(t, y);
+        Some(planet.osculating_orbit(&kin.position_m, &kin.velocity_m_s))
+    }
+
     /// Separation j: drops its mass (the velocity is unchanged) and starts
     /// its streams' clocks at t (a stream whose reservoir is already used up
     /// stays stopped).
@@ -356,24 +424,40 @@ impl ParticleSystem {
 
     /// The right-hand side for D position components (1 or 3): the state
     /// is [position (D), velocity (D), m, transferred (n), impulse (D)?].
+    /// `planet` is the round planet (3-D only), or `None` over a flat
+    /// Earth; the callers pass it as a constant of each body so that the
+    /// flat body has no planet code in it.
     #[inline(always)]
     fn rhs_in<const D: usize, const SCALED: bool>(
         &self,
         t: f64,
         y: &DynState,
         dydt: &mut DynState,
+        planet: Option<&Planet>,
     ) {
         let kin = Self::kinematics_in::<D>(t, y);
         let mut force = Vec3::zeros();
-        if SCALED {
-            for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
-                if factor != 0.0 {
-                    force += f.force_n(&kin) * factor;
+        match planet {
+            None if SCALED => {
+                for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+                    if factor != 0.0 {
+                        force += f.force_n(&kin) * factor;
+                    }
                 }
             }
-        } else {
-            for f in &self.config.forces {
-                force += f.force_n(&kin);
+            None => {
+                for f in &self.config.forces {
+                    force += f.force_n(&kin);
+                }
+            }
+            // Over a round planet a drag sees the altitude above the sphere
+            // and the turning air.
+            Some(planet) => {
+                for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+                    if factor != 0.0 {
+                        force += f.force_about_planet_n(&kin, planet) * factor;
+                    }
+                }
             }
         }
         let track = self.impulse.is_some();
@@ -499,19 +583,20 @@ impl OdeSystem for ParticleSystem {
 
     /// (8.16)/(8.18): m dv/dt = F − Σ_out q w + Σ_in q w; dm/dt = Σ_in q − Σ_out q.
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
-        // One body per dimension, so that the state's indices are constants.
+        // One body per dimension, so that the state's indices are constants,
+        // and one for a round planet.
         if self.d == 1 {
             if self.forces_scaled {
-                self.rhs_in::<1, true>(t, y, dydt);
+                self.rhs_in::<1, true>(t, y, dydt, None);
             } else {
-                self.rhs_in::<1, false>(t, y, dydt);
+                self.rhs_in::<1, false>(t, y, dydt, None);
             }
+        } else if let Some(planet) = self.planet {
+            self.rhs_in::<3, true>(t, y, dydt, Some(&planet));
+        } else if self.forces_scaled {
+            self.rhs_in::<3, true>(t, y, dydt, None);
         } else {
-            if self.forces_scaled {
-                self.rhs_in::<3, true>(t, y, dydt);
-            } else {
-                self.rhs_in::<3, false>(t, y, dydt);
-            }
+            self.rhs_in::<3, false>(t, y, dydt, None);
         }
     }
 
@@ -539,7 +624,21 @@ impl OdeSystem for ParticleSystem {
             Role::SeparationAtTime(_) => 1.0,
             Role::Watch(w) => {
                 let vertical = if self.d == 1 { 0 } else { 2 };
-                match &self.config.watches[w].condition {
+                let condition = &self.config.watches[w].condition;
+                if let (Some(planet), Condition::Apogee | Condition::Impact { .. }) =
+                    (&self.planet, condition)
+                {
+                    let r = Vec3::new(s[0], s[1], s[2]);
+                    return match condition {
+                        // The radial velocity's sign: r·v (m²/s).
+                        Condition::Apogee => r.dot(&Vec3::new(s[3], s[4], s[5])),
+                        Condition::Impact { ground_altitude_m } => {
+                            planet.altitude_m(&r) - ground_altitude_m
+                        }
+                        _ => unreachable!("matched above"),
+                    };
+                }
+                match condition {
                     Condition::Apogee => s[self.d + vertical],
                     Condition::Impact { ground_altitude_m } => s[vertical] - ground_altitude_m,
                     Condition::Time { .. } => 1.0,
