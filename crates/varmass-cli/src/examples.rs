@@ -45,4 +45,5 @@ pub const EXAMPLES: &[Example] = &[
     example!("drum-rope"),
     example!("drum-rope-chapter"),
     example!("rigid-body-spin"),
+    example!("orbit-round-earth"),
 ];

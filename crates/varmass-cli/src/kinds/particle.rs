@@ -35,6 +35,7 @@
 //! `particle/common.rs`.
 
 mod common;
+pub mod planet;
 
 pub use common::{
     read_motion, read_outcomes, read_time_limit, Motion, Outcomes, ParticleSimulation, Places,
@@ -66,6 +67,8 @@ pub const KEYS: &[&str] = &[
     "stop_on",
     "ground",
     "impulse",
+    "planet",
+    "launch_site",
 ];
 
 /// Keys of one `[[particle.streams]]` entry.
@@ -136,14 +139,17 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
     let mut particle = motion.particle(mass_kg).dry_mass(dry_mass_kg);
     particle.streams = streams;
     let forces_node = table.get("forces");
-    particle.forces = laws::read_forces(forces_node.clone(), context, &namespace, dimension)?
-        .into_iter()
-        .map(|f| f.into_force(dimension))
-        .collect();
+    let specs = laws::read_forces(forces_node.clone(), context, &namespace, dimension)?;
+    if motion.planet.is_some() {
+        planet::refuse_flat_gravity(forces_node.as_ref(), &specs)?;
+    }
+    particle.forces = specs.into_iter().map(|f| f.into_force(dimension)).collect();
+    planet::add_gravity(&mut particle.forces, motion.planet.as_ref());
     places.add_items("forces", forces_node.as_ref());
     let (force_names, forces_off) = laws::forces::read_force_labels(forces_node.as_ref())?;
     particle.force_names = force_names;
     particle.forces_off = forces_off;
+    planet::add_places(table, &mut places);
     particle.separations = read_separations(&separation_nodes, context, &particle, &mut places)?;
     particle.track_impulse = match table.get("impulse") {
         Some(node) => node.boolean()?,

@@ -34,7 +34,7 @@ use varmass::model::{Burn, Dimension, Exhaust, Rocket, Stage, ThrustDirection};
 use crate::formula::check_name;
 use crate::kinds::laws;
 use crate::kinds::particle::{
-    read_motion, read_outcomes, read_time_limit, ParticleSimulation, Places,
+    planet, read_motion, read_outcomes, read_time_limit, ParticleSimulation, Places,
 };
 use crate::output::format_number;
 use crate::scenario::reader::{quoted_list, Node, Result, Table};
@@ -57,6 +57,8 @@ pub const KEYS: &[&str] = &[
     "stop_on",
     "ground",
     "impulse",
+    "planet",
+    "launch_site",
 ];
 
 /// Keys of one `[[rocket.stages]]` entry.
@@ -97,14 +99,17 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
     let stages = read_stages(&stages_node, context, payload_mass_kg, &mut places)?;
     let mut body = motion.particle(1.0);
     let forces_node = table.get("forces");
-    body.forces = laws::read_forces(forces_node.clone(), context, &namespace, dimension)?
-        .into_iter()
-        .map(|f| f.into_force(dimension))
-        .collect();
+    let specs = laws::read_forces(forces_node.clone(), context, &namespace, dimension)?;
+    if motion.planet.is_some() {
+        planet::refuse_flat_gravity(forces_node.as_ref(), &specs)?;
+    }
+    body.forces = specs.into_iter().map(|f| f.into_force(dimension)).collect();
+    planet::add_gravity(&mut body.forces, motion.planet.as_ref());
     places.add_items("forces", forces_node.as_ref());
     let (force_names, forces_off) = laws::forces::read_force_labels(forces_node.as_ref())?;
     body.force_names = force_names;
     body.forces_off = forces_off;
+    planet::add_places(table, &mut places);
     body.track_impulse = match table.get("impulse") {
         Some(node) => node.boolean()?,
         None => false,

@@ -9,7 +9,7 @@ use std::ops::Range;
 use varmass::integrate::OdeSystem;
 use varmass::math::Vec3;
 use varmass::model::{
-    Condition, Dimension, Model, ModelError, Particle, ParticleSystem, StreamKind, Watch,
+    Condition, Dimension, Model, ModelError, Particle, ParticleSystem, Planet, StreamKind, Watch,
 };
 
 use crate::error::{InputError, SolveFailure};
@@ -39,6 +39,8 @@ pub struct Motion {
     pub velocity_m_s: Vec3,
     /// Initial time, s.
     pub start_time_s: f64,
+    /// The round planet (3-D only), or `None` for a flat Earth.
+    pub planet: Option<Planet>,
 }
 
 impl Motion {
@@ -53,12 +55,14 @@ impl Motion {
             }
         };
         p.start_time_s = self.start_time_s;
+        p.planet = self.planet;
         p
     }
 }
 
-/// `dimension` (1 or 3, default 1), `position`, `velocity` (default 0) and
-/// `start_time` (s, default 0) of `table`.
+/// `dimension` (1 or 3, default 1), `position`, `velocity` (default 0),
+/// `start_time` (s, default 0), and in 3-D `planet` and `launch_site` (see
+/// `particle/planet.rs`) of `table`.
 pub fn read_motion(table: &Table<'_>, context: &Context<'_>) -> Result<Motion> {
     let dimension = match table.get("dimension") {
         None => Dimension::One,
@@ -80,14 +84,25 @@ pub fn read_motion(table: &Table<'_>, context: &Context<'_>) -> Result<Motion> {
             None => Ok(Vec3::zeros()),
         }
     };
+    let start_time_s = match table.get("start_time") {
+        Some(node) => context.constant(&node)?,
+        None => 0.0,
+    };
+    let planet = super::planet::read_planet(table, context, dimension)?;
+    let launched = match &planet {
+        Some(planet) => super::planet::read_launch(table, context, planet, start_time_s)?,
+        None => None,
+    };
+    let (position_m, velocity_m_s) = match launched {
+        Some(state) => state,
+        None => (vector("position", "m")?, vector("velocity", "m/s")?),
+    };
     Ok(Motion {
         dimension,
-        position_m: vector("position", "m")?,
-        velocity_m_s: vector("velocity", "m/s")?,
-        start_time_s: match table.get("start_time") {
-            Some(node) => context.constant(&node)?,
-            None => 0.0,
-        },
+        position_m,
+        velocity_m_s,
+        start_time_s,
+        planet,
     })
 }
 
@@ -339,8 +354,14 @@ impl Simulation for ParticleSimulation {
         self.span
     }
 
-    /// Height, speed and mass: `x, v, m` in 1-D, `z, speed, m` in 3-D.
+    /// Height, speed and mass: `x, v, m` in 1-D, `z, speed, m` in 3-D;
+    /// about a round planet `altitude, downrange, speed, m`.
     fn default_plots(&self) -> Vec<String> {
+        if self.system().planet().is_some() {
+            return ["altitude", "downrange", "speed", "m"]
+                .map(String::from)
+                .to_vec();
+        }
         match self.system().config().dimension {
             Dimension::One => vec!["x".into(), "v".into(), "m".into()],
             Dimension::Three => vec!["z".into(), "speed".into(), "m".into()],
