@@ -233,7 +233,12 @@ pub fn refuse_flat_gravity(forces: Option<&Node<'_>>, specs: &[ForceSpec]) -> Re
     for (item, spec) in items.iter().zip(specs) {
         if let ForceSpec::Law(force) = spec {
             if force.is_flat_earth_gravity() {
-                return Err(item
+                let at = item
+                    .open_table()
+                    .ok()
+                    .and_then(|t| t.get("type"))
+                    .unwrap_or_else(|| item.clone());
+                return Err(at
                     .error("a flat-Earth gravity (along -z, z the altitude) on a body about a round planet")
                     .expected("no gravity force: the planet's central gravity (with its J2) is added by itself")
                     .help("remove this force, or the `planet`"));
