@@ -14,7 +14,7 @@ use varmass::model::planet::{
 use varmass::model::{
     simulate, Burn, Condition, Density, Exhaust, Force, Launch, LaunchSite, Model, ModelError,
     OsculatingOrbit, Particle, ParticleSystem, Planet, Rocket, RunOutcome, Stage, ThrustDirection,
-    Watch,
+    Watch, PLANET_QUANTITIES,
 };
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -661,4 +661,54 @@ fn round_planet_impact_is_at_the_altitude_above_the_sphere() {
     // Roughly a flat-Earth throw: range v² sin 2γ / g plus the drop of 2 km.
     let range = system.downrange_m(impact.t, &impact.y).unwrap();
     assert!(range > 9000.0 && range < 11_500.0, "range {range} m");
+}
+
+#[test]
+fn round_planet_quantities_are_published_through_the_model() {
+    let planet = Planet::earth();
+    let site = LaunchSite {
+        latitude_deg: 5.2,
+        longitude_deg: -52.8,
+        altitude_m: 0.0,
+    };
+    let mut p = Particle::around(planet, &site, &Launch::new(900.0, 80.0, 60.0), 50_000.0)
+        .unwrap()
+        .force(air());
+    p.stop_on.clear();
+    let mut system = p.build().unwrap();
+    let specs = system.quantities();
+    let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
+    let at = |name: &str| names.iter().position(|n| *n == name).unwrap();
+    for (name, unit) in PLANET_QUANTITIES {
+        assert_eq!(specs[at(name)].unit, unit, "{name}");
+    }
+    let (_, run) = on_grid(&mut system, Vec::new(), 60.0);
+    let (t, y) = (run.t, run.y);
+    let mut values = vec![0.0; specs.len()];
+    system.evaluate_quantities(t, &y, &mut values);
+    let orbit = system.osculating_orbit(t, &y).unwrap();
+    assert_eq!(values[at("altitude")], system.altitude_m(t, &y));
+    assert_eq!(values[at("downrange")], system.downrange_m(t, &y).unwrap());
+    let gamma = system.flight_path_angle_rad(t, &y).unwrap().to_degrees();
+    assert_eq!(values[at("flight_path_angle")], gamma);
+    assert_eq!(values[at("perigee_altitude")], orbit.perigee_altitude_m());
+    assert_eq!(
+        values[at("apogee_altitude")],
+        orbit.apogee_altitude_m().unwrap()
+    );
+    assert!(
+        values[at("altitude")] > 1e3 && values[at("downrange")] > 1e3,
+        "{values:?}"
+    );
+    // The dynamic pressure in the turning air at the altitude above the sphere.
+    let kin = system.kinematics(t, &y);
+    let air_speed = (kin.velocity_m_s - planet.rotation_velocity_m_s(&kin.position_m)).norm();
+    let h = planet.altitude_m(&kin.position_m);
+    let q = 0.5 * 1.225 * (-h / 8500.0).exp() * air_speed * air_speed;
+    assert!(rel(values[at("dynamic_pressure")], q) < 1e-14);
+    // A flat particle publishes none of them.
+    let flat = Particle::three_dimensional(Vec3::zeros(), Vec3::zeros(), 1.0)
+        .build()
+        .unwrap();
+    assert!(flat.quantities().iter().all(|s| s.name != "altitude"));
 }

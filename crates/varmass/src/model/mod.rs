@@ -42,7 +42,7 @@ pub use error::ModelError;
 pub use force::{Density, Force, ForceFunction};
 pub use kinematics::Kinematics;
 pub use particle::{Condition, Dimension, EventFunction, Particle, Separation, Trigger, Watch};
-pub use particle_system::ParticleSystem;
+pub use particle_system::{ParticleSystem, PLANET_QUANTITIES};
 pub use planet::{Launch, LaunchSite, OsculatingOrbit, Planet};
 pub use rigid::{RigidBody, RigidBodySystem};
 pub use rocket::{Burn, Exhaust, Rocket, Stage, ThrustDirection, STANDARD_GRAVITY_M_S2};

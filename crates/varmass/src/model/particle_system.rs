@@ -12,18 +12,21 @@
 //! [`super::planet`]; the forces are evaluated by
 //! [`Force::force_about_planet_n`](super::Force::force_about_planet_n), and
 //! the system offers the altitude, the downrange distance, the flight-path
-//! angle and the osculating orbit of a state ([`ParticleSystem::altitude_m`]
-//! and the methods after it).
+//! angle and the osculating orbit of a state (`particle_system/planet.rs`:
+//! [`ParticleSystem::altitude_m`] and the methods after it) and publishes
+//! them as quantities.
 
 use super::error::ModelError;
 use super::kinematics::Kinematics;
 use super::particle::{Condition, Dimension, Particle, Trigger};
-use super::planet::{flight_path_angle_rad, OsculatingOrbit, Planet};
+use super::planet::Planet;
 use super::simulation::{EventAction, Model};
 use super::stream::{RateLaw, StreamKind};
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
 use crate::math::Vec3;
 
+mod planet;
+pub use planet::PLANET_QUANTITIES;
 mod quantities;
 
 /// What one of the system's events stands for.
@@ -361,48 +364,6 @@ impl ParticleSystem {
             balance += self.stream_momentum_flux_n(k, &kin);
         }
         accel * kin.mass_kg + kin.velocity_m_s * dm - balance
-    }
-
-    /// The round planet, if the particle has one.
-    pub fn planet(&self) -> Option<&Planet> {
-        self.planet.as_ref()
-    }
-
-    /// The altitude at (t, y), m: above the planet's sphere, |r| − R (V.3),
-    /// or the height z over a flat Earth (`x` in 1-D).
-    pub fn altitude_m(&self, t: f64, y: &DynState) -> f64 {
-        let kin = self.kinematics(t, y);
-        match &self.planet {
-            Some(planet) => planet.altitude_m(&kin.position_m),
-            None => kin.position_m.z,
-        }
-    }
-
-    /// The downrange distance at (t, y) from the starting point, m: the
-    /// great-circle distance R θ over the planet's sphere between the
-    /// points under the start and under the particle, both in the
-    /// planet-fixed frame (V.3). `None` without a planet.
-    pub fn downrange_m(&self, t: f64, y: &DynState) -> Option<f64> {
-        let planet = self.planet.as_ref()?;
-        let here = planet.to_planet_fixed(t, &self.kinematics(t, y).position_m);
-        Some(planet.radius_m * super::planet::angle_between_rad(&self.start_fixed_m, &here))
-    }
-
-    /// The flight-path angle γ = asin(r·v/(|r| |v|)) at (t, y) (V.3), rad,
-    /// of the inertial velocity above the local horizontal; `None` without
-    /// a planet.
-    pub fn flight_path_angle_rad(&self, t: f64, y: &DynState) -> Option<f64> {
-        self.planet?;
-        let kin = self.kinematics(t, y);
-        Some(flight_path_angle_rad(&kin.position_m, &kin.velocity_m_s))
-    }
-
-    /// The osculating orbit of the state at (t, y) about the planet's μ
-    /// (V.4); `None` without a planet.
-    pub fn osculating_orbit(&self, t: f64, y: &DynState) -> Option<OsculatingOrbit> {
-        let planet = self.planet.as_ref()?;
-        let kin = self.kinematics(t, y);
-        Some(planet.osculating_orbit(&kin.position_m, &kin.velocity_m_s))
     }
 
     /// Separation j: drops its mass (the velocity is unchanged) and starts

@@ -13,8 +13,12 @@
 //! - per stream k: `rate_<name>` (q >= 0, kg/s) and `thrust_<name>`, its
 //!   reactive force in (8.18): −q w expelled, +q w absorbed;
 //! - per force: `force_<name>`, the force as it acts now (times its factor);
-//! - `dynamic_pressure` ½ ρ |v − wind|² (theory (V.8)) of the first drag
-//!   force, when there is one.
+//! - `dynamic_pressure` ½ ρ |v_air|² (theory (V.8)) of the first drag
+//!   force, when there is one (v_air = v − wind, and − ω × r about a round
+//!   planet, whose altitude |r| − R sets ρ);
+//! - about a round planet, `altitude`, `downrange`, `flight_path_angle`
+//!   (deg), `perigee_altitude` and `apogee_altitude` (V.3)/(V.4), see
+//!   `particle_system/planet.rs`.
 
 use super::ParticleSystem;
 use crate::integrate::{DynState, OdeSystem, State};
@@ -87,6 +91,7 @@ impl ParticleSystem {
         if self.first_drag().is_some() {
             specs.push(q("dynamic_pressure", "Pa"));
         }
+        specs.extend(self.planet_quantity_specs());
         specs
     }
 
@@ -145,10 +150,10 @@ impl ParticleSystem {
                 density, wind_m_s, ..
             } = &self.config.forces[i]
             {
-                let air = kin.velocity_m_s - wind_m_s;
-                put(0.5 * density.at_altitude(kin.altitude_m()) * air.norm_squared());
+                put(self.dynamic_pressure_pa(density, wind_m_s, &kin));
             }
         }
+        self.planet_quantity_values(t, y, &mut put);
     }
 
     fn stream_named(&self, name: &str) -> Result<usize, ModelError> {
