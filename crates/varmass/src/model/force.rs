@@ -88,14 +88,14 @@ impl Density {
 /// One external force.
 #[derive(Clone)]
 pub enum Force {
-    /// Uniform gravity −m g ẑ on the current mass. Flat-Earth: z is the
-    /// altitude (refused on a particle with a round planet).
+    /// Uniform gravity −m g ẑ on the current mass (V.21). Flat-Earth: z is
+    /// the altitude (refused on a particle with a round planet).
     UniformGravity {
         /// g, m/s².
         gravity_m_s2: f64,
     },
     /// Inverse-square gravity over a flat, non-rotating ground:
-    /// −m g0 (R / (R + z))² ẑ. Flat-Earth: z is the altitude and the force
+    /// −m g0 (R / (R + z))² ẑ (V.21). Flat-Earth: z is the altitude and the force
     /// is always along −z (refused on a particle with a round planet; use
     /// [`Force::CentralGravity`] there).
     InverseSquareGravity {
@@ -104,7 +104,7 @@ pub enum Force {
         /// Planet radius R, m.
         radius_m: f64,
     },
-    /// Quadratic drag −½ ρ(h) C_d A |v_air| v_air. Flat-Earth (no planet
+    /// Quadratic drag −½ ρ(h) C_d A |v_air| v_air (V.22), (V.8). Flat-Earth (no planet
     /// on the particle): h = z and v_air = v − wind. With a round planet:
     /// h = |r| − R and v_air = v − ω × r − wind, the air turning with the
     /// planet and the wind a constant vector in the inertial axes.

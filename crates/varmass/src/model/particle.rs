@@ -127,7 +127,8 @@ pub struct Watch {
 }
 
 impl Watch {
-    /// The apogee (`apogee`): v_z falls through 0.
+    /// The apogee (`apogee`): v_z falls through 0 (about a round planet,
+    /// r·v: the maximum of the altitude, theory (V.6)).
     pub fn apogee(stop: bool) -> Self {
         Self {
             name: "apogee".into(),
