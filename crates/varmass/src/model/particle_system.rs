@@ -38,6 +38,10 @@ enum Role {
     SeparationAtTime(usize),
     /// Watch w.
     Watch(usize),
+    /// Watch w, an `Apogee` or `Impact` about a round planet (r·v, or the
+    /// altitude above the sphere): a role of its own, so that the flat
+    /// watches' event function is as it was.
+    RoundWatch(usize),
 }
 
 #[derive(Debug, Clone)]
@@ -170,9 +174,18 @@ impl ParticleSystem {
             } else {
                 EventAction::Record
             };
+            let round = config.planet.is_some()
+                && matches!(
+                    watch.condition,
+                    Condition::Apogee | Condition::Impact { .. }
+                );
             events.push(EventEntry {
                 name: watch.name.clone(),
-                role: Role::Watch(w),
+                role: if round {
+                    Role::RoundWatch(w)
+                } else {
+                    Role::Watch(w)
+                },
                 action: stop(&watch.name, default),
             });
         }
@@ -535,6 +548,7 @@ impl ParticleSystem {
                     EventSpec::state(Crossing::Falling, terminal)
                 }
             },
+            Role::RoundWatch(_) => EventSpec::state(Crossing::Falling, terminal),
         }
     }
 }
@@ -552,8 +566,8 @@ impl OdeSystem for ParticleSystem {
             } else {
                 self.rhs_in::<1, false>(t, y, dydt, None);
             }
-        } else if let Some(planet) = self.planet {
-            self.rhs_in::<3, true>(t, y, dydt, Some(&planet));
+        } else if self.planet.is_some() {
+            self.rhs_about_planet(t, y, dydt);
         } else if self.forces_scaled {
             self.rhs_in::<3, true>(t, y, dydt, None);
         } else {
@@ -583,23 +597,10 @@ impl OdeSystem for ParticleSystem {
                 reservoir - s[self.transferred + k]
             }
             Role::SeparationAtTime(_) => 1.0,
+            Role::RoundWatch(w) => self.round_watch_value(w, s),
             Role::Watch(w) => {
                 let vertical = if self.d == 1 { 0 } else { 2 };
-                let condition = &self.config.watches[w].condition;
-                if let (Some(planet), Condition::Apogee | Condition::Impact { .. }) =
-                    (&self.planet, condition)
-                {
-                    let r = Vec3::new(s[0], s[1], s[2]);
-                    return match condition {
-                        // The radial velocity's sign: r·v (m²/s).
-                        Condition::Apogee => r.dot(&Vec3::new(s[3], s[4], s[5])),
-                        Condition::Impact { ground_altitude_m } => {
-                            planet.altitude_m(&r) - ground_altitude_m
-                        }
-                        _ => unreachable!("matched above"),
-                    };
-                }
-                match condition {
+                match &self.config.watches[w].condition {
                     Condition::Apogee => s[self.d + vertical],
                     Condition::Impact { ground_altitude_m } => s[vertical] - ground_altitude_m,
                     Condition::Time { .. } => 1.0,
@@ -671,7 +672,7 @@ impl Model for ParticleSystem {
                 }
             }
             Role::SeparationAtTime(j) => self.separate(j, t, y),
-            Role::Watch(_) => {}
+            Role::Watch(_) | Role::RoundWatch(_) => {}
         }
         self.refresh(t, y);
     }
@@ -709,6 +710,7 @@ impl Model for ParticleSystem {
                     }
                     _ => false,
                 },
+                Role::RoundWatch(_) => false,
             };
             holds.then_some(i)
         })

@@ -6,7 +6,7 @@ use super::ParticleSystem;
 use crate::integrate::DynState;
 use crate::math::Vec3;
 use crate::model::planet::{angle_between_rad, flight_path_angle_rad, OsculatingOrbit, Planet};
-use crate::model::{Density, Kinematics, QuantitySpec};
+use crate::model::{Condition, Density, Kinematics, QuantitySpec};
 
 /// The planet's quantities, in order, with their units: `altitude` (m,
 /// |r| − R), `downrange` (m, the great-circle distance over the ground from
@@ -63,6 +63,29 @@ impl ParticleSystem {
         let planet = self.planet.as_ref()?;
         let kin = self.kinematics(t, y);
         Some(planet.osculating_orbit(&kin.position_m, &kin.velocity_m_s))
+    }
+
+    /// The right-hand side about the round planet (3-D), out of line so
+    /// that the flat bodies of `rhs` are as they were.
+    #[inline(never)]
+    pub(super) fn rhs_about_planet(&self, t: f64, y: &DynState, dydt: &mut DynState) {
+        if let Some(planet) = self.planet {
+            self.rhs_in::<3, true>(t, y, dydt, Some(&planet));
+        }
+    }
+
+    /// The event function of watch `w` about the planet: r·v (m²/s, the
+    /// sign of the radial velocity) for `Apogee`, the altitude above the
+    /// sphere minus the ground for `Impact` (V.3).
+    pub(super) fn round_watch_value(&self, w: usize, s: &[f64]) -> f64 {
+        let r = Vec3::new(s[0], s[1], s[2]);
+        match (&self.planet, &self.config.watches[w].condition) {
+            (_, Condition::Apogee) => r.dot(&Vec3::new(s[3], s[4], s[5])),
+            (Some(planet), Condition::Impact { ground_altitude_m }) => {
+                planet.altitude_m(&r) - ground_altitude_m
+            }
+            _ => 1.0,
+        }
     }
 
     /// The specifications of [`PLANET_QUANTITIES`] (none without a planet).
