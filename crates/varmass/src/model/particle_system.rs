@@ -6,15 +6,27 @@
 //! impulse_z)]`, where transferred_k >= 0 is the mass stream k has moved so
 //! far (kg) and the impulse ∫ (F + Σ momentum fluxes) dt (N s) is present
 //! only when tracked.
+//!
+//! About a round planet (a 3-D particle with [`Particle::planet`]), the
+//! position and velocity are in the planet-centred inertial frame of
+//! [`super::planet`]; the forces are evaluated by
+//! [`Force::force_about_planet_n`](super::Force::force_about_planet_n), and
+//! the system offers the altitude, the downrange distance, the flight-path
+//! angle and the osculating orbit of a state (`particle_system/planet.rs`:
+//! [`ParticleSystem::altitude_m`] and the methods after it) and publishes
+//! them as quantities.
 
 use super::error::ModelError;
 use super::kinematics::Kinematics;
 use super::particle::{Condition, Dimension, Particle, Trigger};
+use super::planet::Planet;
 use super::simulation::{EventAction, Model};
 use super::stream::{RateLaw, StreamKind};
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
 use crate::math::Vec3;
 
+mod planet;
+pub use planet::PLANET_QUANTITIES;
 mod quantities;
 
 /// What one of the system's events stands for.
@@ -26,6 +38,10 @@ enum Role {
     SeparationAtTime(usize),
     /// Watch w.
     Watch(usize),
+    /// Watch w, an `Apogee` or `Impact` about a round planet (r·v, or the
+    /// altitude above the sphere): a role of its own, so that the flat
+    /// watches' event function is as it was.
+    RoundWatch(usize),
 }
 
 #[derive(Debug, Clone)]
@@ -77,6 +93,11 @@ pub struct ParticleSystem {
     force_factor: Vec<f64>,
     /// Whether some factor is not 1 (the right-hand side then applies them).
     forces_scaled: bool,
+    /// The round planet, if any (a copy of the configuration's).
+    planet: Option<Planet>,
+    /// The starting position in the planet-fixed frame (the launch point
+    /// downrange is measured from), m; zero without a planet.
+    start_fixed_m: Vec3,
 }
 
 impl ParticleSystem {
@@ -153,9 +174,18 @@ impl ParticleSystem {
             } else {
                 EventAction::Record
             };
+            let round = config.planet.is_some()
+                && matches!(
+                    watch.condition,
+                    Condition::Apogee | Condition::Impact { .. }
+                );
             events.push(EventEntry {
                 name: watch.name.clone(),
-                role: Role::Watch(w),
+                role: if round {
+                    Role::RoundWatch(w)
+                } else {
+                    Role::Watch(w)
+                },
                 action: stop(&watch.name, default),
             });
         }
@@ -170,10 +200,16 @@ impl ParticleSystem {
         let fired = vec![false; events.len()];
         let specs = vec![EventSpec::time(f64::INFINITY, false); events.len()];
         let force_labels = config.force_labels();
+        let planet = config.planet;
+        let start_fixed_m = planet.map_or(Vec3::zeros(), |p| {
+            p.to_planet_fixed(config.start_time_s, &config.position_m)
+        });
         let mut system = Self {
             force_factor: vec![1.0; force_labels.len()],
             forces_scaled: false,
             force_labels,
+            planet,
+            start_fixed_m,
             fired,
             predicted_end_s: vec![None; n],
             specs,
@@ -280,13 +316,19 @@ impl ParticleSystem {
         (0..self.config.forces.len()).fold(Vec3::zeros(), |acc, i| acc + self.force_n(i, kin))
     }
 
-    /// Force `i` as it acts now (times its factor), N.
+    /// Force `i` as it acts now (times its factor), N; about a round planet
+    /// by [`Force::force_about_planet_n`](super::Force::force_about_planet_n).
     #[inline]
     pub fn force_n(&self, i: usize, kin: &Kinematics) -> Vec3 {
+        let force = &self.config.forces[i];
+        let value = || match &self.planet {
+            None => force.force_n(kin),
+            Some(planet) => force.force_about_planet_n(kin, planet),
+        };
         match self.force_factor[i] {
             0.0 => Vec3::zeros(),
-            1.0 => self.config.forces[i].force_n(kin),
-            k => self.config.forces[i].force_n(kin) * k,
+            1.0 => value(),
+            k => value() * k,
         }
     }
 
@@ -356,24 +398,40 @@ impl ParticleSystem {
 
     /// The right-hand side for D position components (1 or 3): the state
     /// is [position (D), velocity (D), m, transferred (n), impulse (D)?].
+    /// `planet` is the round planet (3-D only), or `None` over a flat
+    /// Earth; the callers pass it as a constant of each body so that the
+    /// flat body has no planet code in it.
     #[inline(always)]
     fn rhs_in<const D: usize, const SCALED: bool>(
         &self,
         t: f64,
         y: &DynState,
         dydt: &mut DynState,
+        planet: Option<&Planet>,
     ) {
         let kin = Self::kinematics_in::<D>(t, y);
         let mut force = Vec3::zeros();
-        if SCALED {
-            for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
-                if factor != 0.0 {
-                    force += f.force_n(&kin) * factor;
+        match planet {
+            None if SCALED => {
+                for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+                    if factor != 0.0 {
+                        force += f.force_n(&kin) * factor;
+                    }
                 }
             }
-        } else {
-            for f in &self.config.forces {
-                force += f.force_n(&kin);
+            None => {
+                for f in &self.config.forces {
+                    force += f.force_n(&kin);
+                }
+            }
+            // Over a round planet a drag sees the altitude above the sphere
+            // and the turning air.
+            Some(planet) => {
+                for (f, &factor) in self.config.forces.iter().zip(&self.force_factor) {
+                    if factor != 0.0 {
+                        force += f.force_about_planet_n(&kin, planet) * factor;
+                    }
+                }
             }
         }
         let track = self.impulse.is_some();
@@ -490,6 +548,7 @@ impl ParticleSystem {
                     EventSpec::state(Crossing::Falling, terminal)
                 }
             },
+            Role::RoundWatch(_) => EventSpec::state(Crossing::Falling, terminal),
         }
     }
 }
@@ -499,19 +558,20 @@ impl OdeSystem for ParticleSystem {
 
     /// (8.16)/(8.18): m dv/dt = F − Σ_out q w + Σ_in q w; dm/dt = Σ_in q − Σ_out q.
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
-        // One body per dimension, so that the state's indices are constants.
+        // One body per dimension, so that the state's indices are constants,
+        // and one for a round planet.
         if self.d == 1 {
             if self.forces_scaled {
-                self.rhs_in::<1, true>(t, y, dydt);
+                self.rhs_in::<1, true>(t, y, dydt, None);
             } else {
-                self.rhs_in::<1, false>(t, y, dydt);
+                self.rhs_in::<1, false>(t, y, dydt, None);
             }
+        } else if self.planet.is_some() {
+            self.rhs_about_planet(t, y, dydt);
+        } else if self.forces_scaled {
+            self.rhs_in::<3, true>(t, y, dydt, None);
         } else {
-            if self.forces_scaled {
-                self.rhs_in::<3, true>(t, y, dydt);
-            } else {
-                self.rhs_in::<3, false>(t, y, dydt);
-            }
+            self.rhs_in::<3, false>(t, y, dydt, None);
         }
     }
 
@@ -537,6 +597,7 @@ impl OdeSystem for ParticleSystem {
                 reservoir - s[self.transferred + k]
             }
             Role::SeparationAtTime(_) => 1.0,
+            Role::RoundWatch(w) => self.round_watch_value(w, s),
             Role::Watch(w) => {
                 let vertical = if self.d == 1 { 0 } else { 2 };
                 match &self.config.watches[w].condition {
@@ -611,7 +672,7 @@ impl Model for ParticleSystem {
                 }
             }
             Role::SeparationAtTime(j) => self.separate(j, t, y),
-            Role::Watch(_) => {}
+            Role::Watch(_) | Role::RoundWatch(_) => {}
         }
         self.refresh(t, y);
     }
@@ -649,6 +710,7 @@ impl Model for ParticleSystem {
                     }
                     _ => false,
                 },
+                Role::RoundWatch(_) => false,
             };
             holds.then_some(i)
         })
