@@ -33,6 +33,7 @@ mod plot_list_limits;
 mod rigid_and_drum_allocation;
 mod rigid_body_bad_input;
 mod rigid_body_kind;
+mod round_planet_scenarios;
 mod run_reports;
 mod scenario_actions_and_integrals;
 mod stdout_errors;

@@ -3,9 +3,7 @@
 //! bundled `orbit-round-earth` example against its header, and bad input
 //! refused at its place with exit code 2.
 
-mod common;
-
-use common::{
+use crate::common::{
     assert_truncated_and_garbled_survive, example, place, refused_at, relative, scratch, varmass,
     varmass_in,
 };
