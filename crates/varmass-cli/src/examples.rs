@@ -39,6 +39,7 @@ pub const EXAMPLES: &[Example] = &[
     example!("ascent-3dof"),
     example!("two-stage"),
     example!("model-rocket-parachute"),
+    example!("gravity-turn-round-earth"),
     example!("absorb-and-expel"),
     example!("chain-heap"),
     example!("chain-heap-chapter"),

@@ -22,6 +22,9 @@ pub const MAX_PANELS: usize = 8;
 /// The model quantities the text summary shows (the others are in the JSON
 /// and the CSV).
 const TEXT_QUANTITIES: &[&str] = &[
+    "altitude",
+    "downrange",
+    "flight_path_angle",
     "momentum",
     "speed",
     "kinetic_energy",

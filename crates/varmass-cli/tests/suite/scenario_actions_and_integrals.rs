@@ -188,3 +188,34 @@ fn bad_actions_triggers_and_integrals_are_refused_at_their_place() {
     let (line, column) = place(&ode, "[integrals]");
     refused_at("ode-integrals", &ode, line, column, &["[integrals]"]);
 }
+
+#[test]
+fn the_gravity_turn_speed_is_the_ideal_delta_v_less_its_losses() {
+    // Thrust along the velocity, central gravity: d|v|/dt = T/m − D/m −
+    // g sin(gamma), so at burnout |v| = c ln(m0/mf) − gravity − drag loss.
+    let path = example("gravity-turn-round-earth");
+    let ran = varmass(&["run", path.to_str().unwrap(), "--json"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let s: Value = serde_json::from_str(&ran.stdout).unwrap();
+    let end = &s["final"];
+    assert_eq!(end["stop"], "burnout");
+    let ideal = 3000.0 * 10f64.ln();
+    let speed = number(end, "/diagnostics/speed");
+    let losses = number(end, "/state/gravity_loss") + number(end, "/state/drag_loss");
+    assert!(
+        relative(speed, ideal - losses) < 1e-9,
+        "{speed} vs {}",
+        ideal - losses
+    );
+    // The pitch-over turned the velocity 2 degrees east, keeping the speed.
+    let kicked = s["actions"].as_array().unwrap();
+    assert_eq!(kicked.len(), 2);
+    let q = event(&s, "max_q");
+    assert!(number(q, "/t") > 10.0 && number(q, "/t") < 150.0);
+    assert!(
+        number(q, "/diagnostics/dynamic_pressure") > number(end, "/diagnostics/dynamic_pressure")
+    );
+    // The flight-path angle fell from 90 degrees: the turn happened.
+    let gamma = number(end, "/diagnostics/flight_path_angle");
+    assert!(gamma > 10.0 && gamma < 89.0, "{gamma}");
+}
