@@ -276,28 +276,7 @@ impl Simulation for DrumSimulation {
         self.diagnostics.clone()
     }
 
-    fn quantities(&self) -> Vec<Quantity> {
-        self.runner.quantities()
-    }
-
-    fn check_action(
-        &self,
-        action: &varmass::model::ModelAction,
-    ) -> std::result::Result<(), String> {
-        self.runner.check_action(action)
-    }
-
-    fn augment(
-        &mut self,
-        additions: crate::simulation::Additions,
-    ) -> std::result::Result<(), String> {
-        self.runner
-            .augment_variables(additions, &mut self.variables)
-    }
-
-    fn takes_events(&self) -> bool {
-        true
-    }
+    crate::model_kind_methods!();
 
     fn event_names(&self) -> Vec<String> {
         self.runner.event_names()

@@ -228,6 +228,39 @@ pub struct ModelRunner<M> {
     fired: Vec<bool>,
 }
 
+/// The [`Simulation`](crate::simulation::Simulation) methods every kind
+/// built on a [`ModelRunner`] shares (its quantities, model actions and the
+/// scenario's additions), for a kind whose struct has the fields `runner`
+/// (the `ModelRunner`) and `variables` (its `Vec<Quantity>`). Expanded
+/// inside the kind's `impl Simulation`.
+#[macro_export]
+macro_rules! model_kind_methods {
+    () => {
+        fn quantities(&self) -> Vec<$crate::simulation::Quantity> {
+            self.runner.quantities()
+        }
+
+        fn check_action(
+            &self,
+            action: &varmass::model::ModelAction,
+        ) -> std::result::Result<(), String> {
+            self.runner.check_action(action)
+        }
+
+        fn augment(
+            &mut self,
+            additions: $crate::simulation::Additions,
+        ) -> std::result::Result<(), String> {
+            self.runner
+                .augment_variables(additions, &mut self.variables)
+        }
+
+        fn takes_events(&self) -> bool {
+            true
+        }
+    };
+}
+
 /// A formula as the library's [`ScalarFunction`], over the values layout of
 /// [`Augmented::value_names`] (which the scenario's namespace follows).
 struct FormulaFunction {
