@@ -8,6 +8,11 @@ use super::fins::FinPlanform;
 use super::surface::{Air, BodyMotion, Load, Surface};
 use crate::math::Vec3;
 
+/// cos 80°: when the axis is more than 80° from the air velocity the axial
+/// drag (V.59) blends linearly from RocketPy's (towards the tail) to its
+/// reverse at 100°.
+const DRAG_REVERSAL_COSINE: f64 = 0.173_648_177_666_930_4;
+
 /// Whether the motor burns, which picks the drag curve (V.59).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Propulsion {
@@ -156,17 +161,29 @@ impl Aerodynamics {
         self.stability_margin_calibers(center_of_mass_m, 0.0)
     }
 
-    /// The drag, body axes, N (V.59): −½ ρ |v|² A_ref C_d(|v|/a) ẑ, along the
-    /// body axis towards the tail whatever the angle of attack (as RocketPy),
-    /// with v the air velocity of the body (its centre of mass).
+    /// The drag, body axes, N (V.59): −½ ρ |v|² A_ref C_d(|v|/a) k(cos α) ẑ,
+    /// along the body axis, with v the air velocity of the body (its centre
+    /// of mass), α the angle between v and the axis and
+    /// k(c) = clamp(c / cos 80°, −1, 1): towards the tail whatever the angle
+    /// of attack up to 80° (as RocketPy), reversed beyond 100° (tail-first
+    /// flight), linear between.
     pub fn drag_force_n(&self, air_velocity_m_s: &Vec3, air: &Air, propulsion: Propulsion) -> Vec3 {
         let speed_squared = air_velocity_m_s.norm_squared();
-        let mach = speed_squared.sqrt() / air.speed_of_sound_m_s;
+        let speed = speed_squared.sqrt();
+        if speed == 0.0 {
+            return Vec3::zeros();
+        }
+        let mach = speed / air.speed_of_sound_m_s;
         let coefficient = self.drag_curve(propulsion).drag_coefficient(mach);
+        let direction = (air_velocity_m_s.z / (speed * DRAG_REVERSAL_COSINE)).clamp(-1.0, 1.0);
         Vec3::new(
             0.0,
             0.0,
-            -0.5 * air.density_kg_m3 * speed_squared * self.reference_area_m2() * coefficient,
+            -0.5 * air.density_kg_m3
+                * speed_squared
+                * self.reference_area_m2()
+                * coefficient
+                * direction,
         )
     }
 

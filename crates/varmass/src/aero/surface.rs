@@ -197,7 +197,10 @@ impl Surface {
         let lateral_m_s = stream_m_s.x.hypot(stream_m_s.y);
         let axial_cosine = -stream_m_s.z / speed_m_s;
         if lateral_m_s > 0.0 && axial_cosine < 1.0 {
-            let attack_rad = axial_cosine.clamp(-1.0, 1.0).acos();
+            // α_t, or π − α_t when the stream comes from behind (V.56):
+            // the normal force vanishes at α_t = π instead of jumping there.
+            let total_rad = axial_cosine.clamp(-1.0, 1.0).acos();
+            let attack_rad = total_rad.min(std::f64::consts::PI - total_rad);
             let reference_area_m2 = std::f64::consts::PI * reference_radius_m * reference_radius_m;
             let normal_n = 0.5
                 * air.density_kg_m3

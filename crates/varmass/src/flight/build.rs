@@ -3,6 +3,8 @@
 
 use std::sync::Arc;
 
+use super::report::{flight_report, ReportInputs};
+use super::summary::FlightSummarizer;
 use super::{ParachuteTrigger, RocketFlight};
 use crate::aero::{Air, BodyMotion, Propulsion};
 use crate::integrate::Crossing;
@@ -43,6 +45,16 @@ pub struct Flight {
     pub model: Augmented<RigidBodySystem>,
     /// The centre of dry mass (rocket and motor without propellant), body axes, m.
     pub dry_centre_m: Vec3,
+    /// Each parachute's name and the name of the event that triggers it.
+    pub(super) parachutes: Vec<(String, String)>,
+    /// The launch site's elevation above sea level, m.
+    pub(super) elevation_m: f64,
+}
+
+/// The inertial position of the centre of dry mass `dry_centre_m` (body
+/// axes) in a state, m.
+pub(super) fn dry_centre_position_m(dry_centre_m: Vec3, y: &[f64]) -> Vec3 {
+    Vec3::new(y[0], y[1], y[2]) + Flight::rotation(y) * dry_centre_m
 }
 
 impl Flight {
@@ -54,7 +66,15 @@ impl Flight {
 
     /// The inertial position of the centre of dry mass in a state, m.
     pub fn dry_centre_position_m(&self, y: &[f64]) -> Vec3 {
-        Vec3::new(y[0], y[1], y[2]) + Self::rotation(y) * self.dry_centre_m
+        dry_centre_position_m(self.dry_centre_m, y)
+    }
+
+    /// A summarizer of this flight's runs, reading the model's quantities
+    /// ([`FlightSummarizer`]).
+    pub fn summarizer(&self) -> FlightSummarizer {
+        let specs = crate::model::Model::quantities(&self.model);
+        let names: Vec<&str> = specs.iter().map(|s| s.name.as_str()).collect();
+        FlightSummarizer::new(self, &names).expect("a flight publishes its quantities")
     }
 
     /// The inertial velocity of the centre of dry mass in a state, m/s.
@@ -264,6 +284,12 @@ impl RocketFlight {
         if self.aerodynamics_on {
             body = body.named_load(AERODYNAMICS, self.aerodynamic_load(env.clone()));
         }
+        body = body.report(flight_report(ReportInputs {
+            aerodynamics: Arc::new(self.rocket.aerodynamics.clone()),
+            environment: env.clone(),
+            burn_end_s: motor.thrust_curve().burn_end_s(),
+            dry_centre_m: dry_centre,
+        }));
         for chute in &self.parachutes {
             body = body
                 .named_force(
@@ -299,6 +325,7 @@ impl RocketFlight {
                 true,
                 Arc::new(move |k| (k.position_m + k.rotation * centre).z),
             ));
+        let mut triggers = Vec::new();
         let mut events = vec![ScenarioEvent::new(
             MAX_SPEED,
             EventTrigger::Extremum {
@@ -319,6 +346,7 @@ impl RocketFlight {
                     name
                 }
             };
+            triggers.push((chute.name.clone(), followed.clone()));
             let mut actions = vec![Action::Model(ModelAction::HoldAttitude)];
             if self.aerodynamics_on {
                 actions.push(factor(AERODYNAMICS, 0.0));
@@ -342,6 +370,8 @@ impl RocketFlight {
         Ok(Flight {
             model: Augmented::new(body.build()?, Vec::new(), events)?,
             dry_centre_m: dry_centre,
+            parachutes: triggers,
+            elevation_m: self.environment.elevation_m(),
         })
     }
 

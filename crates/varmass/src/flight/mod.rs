@@ -39,8 +39,12 @@
 //! state starts.
 
 mod build;
+mod report;
+mod summary;
 
 pub use build::{Flight, AERODYNAMICS, APOGEE, LANDING, MAX_SPEED, PROPELLANT};
+pub use report::{euler_angles_deg, FLIGHT_QUANTITIES};
+pub use summary::{Extreme, FlightInstant, FlightSummarizer, FlightSummary, ParachuteRecord};
 
 use crate::aero::Aerodynamics;
 use crate::environment::Environment;

@@ -8,6 +8,7 @@ use super::inertia::{inertia_defect, Assembly, DryPart, InertiaLaw, MassElement}
 use super::kinematics::BodyKinematics;
 use super::load::BodyLoad;
 use super::rail::Rail;
+use super::report::BodyReport;
 use super::stream::{BodyRate, BodyStream, JetVelocity};
 use super::system::RigidBodySystem;
 use crate::integrate::Crossing;
@@ -188,6 +189,8 @@ pub struct RigidBody {
     pub stop_on: Vec<String>,
     /// A launch rail (free flight only).
     pub rail: Option<Rail>,
+    /// Quantities of the kinematics published after the body's own.
+    pub reports: Vec<BodyReport>,
 }
 
 impl RigidBody {
@@ -213,6 +216,7 @@ impl RigidBody {
             watches: Vec::new(),
             stop_on: Vec::new(),
             rail: None,
+            reports: Vec::new(),
         }
     }
 
@@ -277,6 +281,12 @@ impl RigidBody {
         self.moment_names.resize(self.moments.len(), String::new());
         self.moment_names.push(name.to_string());
         self.moments.push(moment);
+        self
+    }
+
+    /// Publishes a report's quantities after the body's own.
+    pub fn report(mut self, report: BodyReport) -> Self {
+        self.reports.push(report);
         self
     }
 

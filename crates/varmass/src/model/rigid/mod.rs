@@ -86,6 +86,7 @@ mod inertia;
 mod kinematics;
 mod load;
 mod rail;
+mod report;
 mod stream;
 mod system;
 
@@ -94,5 +95,6 @@ pub use inertia::{DryPart, InertiaFunction, InertiaLaw, MassElement, MassPropert
 pub use kinematics::BodyKinematics;
 pub use load::{BodyLoad, LoadFunction};
 pub use rail::Rail;
+pub use report::{BodyReport, ReportFunction};
 pub use stream::{BodyRate, BodyRateFunction, BodyStream, BodyVectorFunction, JetVelocity};
-pub use system::{AxisLoad, RigidBodySystem};
+pub use system::{AxisLoad, RigidBodySystem, RAIL_EXIT};

@@ -141,6 +141,11 @@ impl RigidBodySystem {
         for label in &self.moment_labels {
             push(&mut specs, format!("moment_{}", identifier(label)), "N m");
         }
+        for report in &self.config.reports {
+            for spec in &report.specs {
+                push(&mut specs, spec.name.clone(), &spec.unit);
+            }
+        }
         specs
     }
 
@@ -247,6 +252,21 @@ impl RigidBodySystem {
             } else {
                 m.body_n_m(&kin).norm() * factor
             });
+        }
+        let mut rest = values.into_slice();
+        for report in &self.config.reports {
+            let n = report.specs.len().min(rest.len());
+            let (now, later) = rest.split_at_mut(n);
+            if n == report.specs.len() {
+                (report.function)(&kin, now);
+            } else {
+                // A shorter `out`: the report writes into scratch space.
+                let mut scratch = [0.0; DYN_CAPACITY];
+                let k = report.specs.len().min(DYN_CAPACITY);
+                (report.function)(&kin, &mut scratch[..k]);
+                now.copy_from_slice(&scratch[..n]);
+            }
+            rest = later;
         }
     }
 }

@@ -1,0 +1,179 @@
+//! What a flight publishes beyond the rigid body's own quantities
+//! (theory §9.5, (V.71)–(V.74)): the height and speed of the centre of dry
+//! mass, the air data at the centre of mass (Mach number, dynamic pressure,
+//! angle of attack), the margins and the centre of pressure, the rocket's
+//! aerodynamic load split into drag and normal force, and the attitude as
+//! RocketPy reports it (attitude and path angles, 3-1-3 Euler angles).
+//!
+//! They are a [`BodyReport`] of the flight's rigid body, so they appear in
+//! [`Model::quantities`](crate::model::Model::quantities) after the body's
+//! own and are evaluated only when quantities are (samples, events,
+//! formulas), never in the right-hand side.
+
+use std::sync::Arc;
+
+use crate::aero::{Aerodynamics, Air, BodyMotion, Propulsion};
+use crate::environment::Environment;
+use crate::math::Vec3;
+use crate::model::rigid::{BodyKinematics, BodyReport};
+use crate::model::QuantitySpec;
+
+/// The flight's own quantities, in order, with their units (module docs,
+/// (V.71)–(V.74)).
+pub const FLIGHT_QUANTITIES: &[(&str, &str)] = &[
+    ("height", "m"),
+    ("altitude", "m"),
+    ("speed", "m/s"),
+    ("vertical_speed", "m/s"),
+    ("mach", ""),
+    ("dynamic_pressure", "Pa"),
+    ("angle_of_attack", "deg"),
+    ("static_margin", "cal"),
+    ("stability_margin", "cal"),
+    ("centre_of_pressure", "m"),
+    ("drag_force", "N"),
+    ("normal_force", "N"),
+    ("aerodynamic_moment", "N m"),
+    ("attitude_angle", "deg"),
+    ("path_angle", "deg"),
+    ("precession", "deg"),
+    ("nutation", "deg"),
+    ("spin", "deg"),
+];
+
+/// The index of `name` in [`FLIGHT_QUANTITIES`].
+pub(super) fn flight_quantity(name: &str) -> usize {
+    FLIGHT_QUANTITIES
+        .iter()
+        .position(|(n, _)| *n == name)
+        .expect("a flight quantity")
+}
+
+/// What the report needs of the flight.
+pub(super) struct ReportInputs {
+    /// The rocket's aerodynamics.
+    pub aerodynamics: Arc<Aerodynamics>,
+    /// Atmosphere, wind and the site.
+    pub environment: Arc<Environment>,
+    /// The end of the thrust curve, s (power-on drag before it).
+    pub burn_end_s: f64,
+    /// The centre of dry mass, body axes, m.
+    pub dry_centre_m: Vec3,
+}
+
+/// RocketPy's Euler angles (precession ψ, nutation θ, spin φ) of the
+/// attitude quaternion (e0, e1, e2, e3), degrees (V.74):
+/// ψ = atan2(e3, e0) + atan2(−e2, −e1), φ = atan2(e3, e0) − atan2(−e2, −e1)
+/// and θ = 2 asin(−√(e1² + e2²)), as RocketPy's `tools.quaternions_to_*`
+/// (which give θ ≤ 0).
+pub fn euler_angles_deg(e: [f64; 4]) -> [f64; 3] {
+    let [e0, e1, e2, e3] = e;
+    let (a, b) = (e3.atan2(e0), (-e2).atan2(-e1));
+    [
+        (a + b).to_degrees(),
+        (2.0 * (-(e1 * e1 + e2 * e2).sqrt()).clamp(-1.0, 1.0).asin()).to_degrees(),
+        (a - b).to_degrees(),
+    ]
+}
+
+/// The report (V.71)–(V.74), at the kinematics `k`:
+/// - `height` and `altitude`: the centre of dry mass above the ground and
+///   above sea level, m; `speed` and `vertical_speed`: its inertial
+///   velocity's magnitude and vertical component, m/s (what RocketPy's
+///   state reports);
+/// - at the centre of mass c: the air velocity v_a = Rᵀ v_B + ω × c − Rᵀ w
+///   (body axes, w the wind at c's height), `mach` |v_a|/a,
+///   `dynamic_pressure` ½ ρ |v_a|², `angle_of_attack` the angle between
+///   the body axis and v_a, acos(v_a,z/|v_a|) in degrees (0 below
+///   1e-6 m/s, as RocketPy) (V.71);
+/// - `static_margin` and `stability_margin` (at the current Mach number),
+///   calibres, and `centre_of_pressure` (axis coordinate, m) of (V.58)
+///   with c's axis coordinate (V.72);
+/// - the rocket's aerodynamic load (V.64) — computed whether or not it is
+///   switched on (under a parachute it is off and these are what it would
+///   be): `drag_force` −F_z (positive towards the tail), `normal_force`
+///   √(F_x² + F_y²), and `aerodynamic_moment` |M| about c (V.73);
+/// - `attitude_angle` the body axis's elevation above the horizontal,
+///   `path_angle` the velocity's, and RocketPy's Euler angles (V.74),
+///   degrees.
+pub(super) fn flight_report(inputs: ReportInputs) -> BodyReport {
+    let specs = FLIGHT_QUANTITIES
+        .iter()
+        .map(|(name, unit)| QuantitySpec::new(*name, *unit))
+        .collect();
+    BodyReport {
+        specs,
+        function: Arc::new(move |k: &BodyKinematics<'_>, out: &mut [f64]| {
+            write_report(&inputs, k, out)
+        }),
+    }
+}
+
+fn write_report(inputs: &ReportInputs, k: &BodyKinematics<'_>, out: &mut [f64]) {
+    let env = &inputs.environment;
+    let dry = inputs.dry_centre_m;
+    let dry_position = k.position_m + k.rotation * dry;
+    let dry_velocity = k.point_velocity_m_s(&dry);
+    let c = k.centre_of_mass_m;
+    let to_body = k.rotation.transpose();
+    let height = k.position_m.z + (k.rotation * c).z;
+    let air = env.air_state(height);
+    let wind = to_body * env.wind_at(height).east_north_up_m_s();
+    let air_velocity = to_body * k.velocity_m_s + k.angular_velocity_rad_s.cross(&c) - wind;
+    let air_speed = air_velocity.norm();
+    let mach = air_speed / air.speed_of_sound_m_s;
+    let angle_of_attack = if air_speed > 1e-6 {
+        (air_velocity.z / air_speed)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    } else {
+        0.0
+    };
+    let aero = &inputs.aerodynamics;
+    let propulsion = if k.t_s < inputs.burn_end_s {
+        Propulsion::PowerOn
+    } else {
+        Propulsion::PowerOff
+    };
+    let load = aero.load(
+        &BodyMotion {
+            air_velocity_m_s: air_velocity,
+            angular_velocity_rad_s: k.angular_velocity_rad_s,
+            center_of_mass_m: c.z,
+        },
+        &Air {
+            density_kg_m3: air.density_kg_m3,
+            speed_of_sound_m_s: air.speed_of_sound_m_s,
+        },
+        propulsion,
+    );
+    let axis = k.rotation * Vec3::new(0.0, 0.0, 1.0);
+    let horizontal = |v: Vec3| (v.x * v.x + v.y * v.y).sqrt();
+    let q = k.attitude.quaternion();
+    let euler = euler_angles_deg([q.w, q.i, q.j, q.k]);
+    let values = [
+        dry_position.z,
+        dry_position.z + env.elevation_m(),
+        dry_velocity.norm(),
+        dry_velocity.z,
+        mach,
+        0.5 * air.density_kg_m3 * air_speed * air_speed,
+        angle_of_attack,
+        aero.static_margin_calibers(c.z).unwrap_or(f64::NAN),
+        aero.stability_margin_calibers(c.z, mach)
+            .unwrap_or(f64::NAN),
+        aero.center_of_pressure_m(mach).unwrap_or(f64::NAN),
+        -load.force_n.z,
+        horizontal(load.force_n),
+        load.moment_n_m.norm(),
+        axis.z.atan2(horizontal(axis)).to_degrees(),
+        dry_velocity.z.atan2(horizontal(dry_velocity)).to_degrees(),
+        euler[0],
+        euler[1],
+        euler[2],
+    ];
+    for (slot, value) in out.iter_mut().zip(values) {
+        *slot = value;
+    }
+}
