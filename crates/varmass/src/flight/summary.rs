@@ -118,8 +118,14 @@ pub struct FlightSummarizer {
     /// The centre of dry mass, body axes, m.
     dry_centre_m: Vec3,
     summary: FlightSummary,
-    /// Whether the rocket flies on its own aerodynamics off the rail.
-    free: bool,
+    /// (t, angle of attack, stability margin) at every point, for the
+    /// extremes between rail exit and the first canopy (whose times may
+    /// come after the points: the command line reports events last).
+    window: Vec<(f64, f64, f64)>,
+    /// When the rocket left the rail, s.
+    rail_exit_s: Option<f64>,
+    /// When the first parachute opened, s.
+    first_open_s: Option<f64>,
     /// The parachutes' names and triggers' event names.
     triggers: Vec<(String, String)>,
 }
@@ -168,7 +174,9 @@ impl FlightSummarizer {
                 landing: None,
                 warnings: Vec::new(),
             },
-            free: false,
+            window: Vec::new(),
+            rail_exit_s: None,
+            first_open_s: None,
             triggers,
         })
     }
@@ -201,7 +209,8 @@ impl FlightSummarizer {
         }
     }
 
-    /// One point of the trajectory: time, state and quantities.
+    /// One point of the trajectory: its time and quantities (points and
+    /// events may come in any order).
     pub fn sample(&mut self, t: f64, quantities: &[f64]) {
         let column = self.columns.flight;
         let get = |name: &str| {
@@ -227,27 +236,19 @@ impl FlightSummarizer {
         raise(&mut s.max_mach, t, get("mach"));
         raise(&mut s.max_acceleration, t, acceleration);
         raise(&mut s.max_dynamic_pressure, t, get("dynamic_pressure"));
-        if self.free {
-            raise(&mut s.max_angle_of_attack, t, get("angle_of_attack"));
-            let margin = get("stability_margin");
-            raise(&mut s.max_stability_margin, t, margin);
-            if margin.is_finite() && !s.min_stability_margin.is_some_and(|m| margin >= m.value) {
-                s.min_stability_margin = Some(Extreme {
-                    t_s: t,
-                    value: margin,
-                });
-            }
-        }
+        self.window
+            .push((t, get("angle_of_attack"), get("stability_margin")));
     }
 
-    /// One event: its name, time, state and quantities (before its change).
+    /// One event: its name, time, state and quantities (before its
+    /// change). It counts as a point too.
     pub fn event(&mut self, name: &str, t: f64, y: &[f64], quantities: &[f64]) {
         self.sample(t, quantities);
         let instant = self.instant(t, y, quantities);
         match name {
             RAIL_EXIT => {
                 self.summary.rail_exit = Some(instant);
-                self.free = true;
+                self.rail_exit_s = Some(t);
             }
             APOGEE => self.summary.apogee = Some(instant),
             LANDING => self.summary.landing = Some(instant),
@@ -261,7 +262,9 @@ impl FlightSummarizer {
             }
             if name == chute && record.open.is_none() {
                 record.open = Some(instant);
-                self.free = false;
+                if !self.first_open_s.is_some_and(|first| first <= t) {
+                    self.first_open_s = Some(t);
+                }
             }
         }
     }
@@ -269,6 +272,23 @@ impl FlightSummarizer {
     /// The summary, with its warnings.
     pub fn finish(mut self) -> FlightSummary {
         let s = &mut self.summary;
+        if let Some(start) = self.rail_exit_s {
+            let end = self.first_open_s.unwrap_or(f64::INFINITY);
+            for &(t, attack, margin) in &self.window {
+                if t < start || t > end {
+                    continue;
+                }
+                raise(&mut s.max_angle_of_attack, t, attack);
+                raise(&mut s.max_stability_margin, t, margin);
+                if margin.is_finite() && !s.min_stability_margin.is_some_and(|m| margin >= m.value)
+                {
+                    s.min_stability_margin = Some(Extreme {
+                        t_s: t,
+                        value: margin,
+                    });
+                }
+            }
+        }
         if let Some(exit) = &s.rail_exit {
             if exit.stability_margin_calibres < 0.0 {
                 s.warnings.push(format!(
@@ -305,17 +325,17 @@ fn raise(slot: &mut Option<Extreme>, t: f64, value: f64) {
     }
 }
 
-/// Collects the quantities at every accepted step.
-struct Points {
-    points: Vec<(f64, Vec<f64>)>,
+/// Feeds every accepted step's quantities to a summarizer.
+struct Feed<'a> {
+    summarizer: &'a mut FlightSummarizer,
 }
 
-impl ModelObserver for Points {
+impl ModelObserver for Feed<'_> {
     fn wants_quantities(&self) -> bool {
         true
     }
     fn sample(&mut self, t: f64, _y: &DynState, quantities: &[f64]) {
-        self.points.push((t, quantities.to_vec()));
+        self.summarizer.sample(t, quantities);
     }
 }
 
@@ -328,18 +348,17 @@ impl Flight {
         solver: &mut Solver<DynState>,
         t_end_s: f64,
     ) -> Result<(RunOutcome, FlightSummary), Box<SolveError<DynState>>> {
-        let mut points = Points { points: Vec::new() };
-        let run = simulate_observed(&mut self.model, solver, t_end_s, &mut points)?;
         let mut summarizer = self.summarizer();
-        let mut samples = points.points.iter().peekable();
+        let run = simulate_observed(
+            &mut self.model,
+            solver,
+            t_end_s,
+            &mut Feed {
+                summarizer: &mut summarizer,
+            },
+        )?;
         for event in &run.events {
-            while let Some((t, q)) = samples.next_if(|(t, _)| *t <= event.t) {
-                summarizer.sample(*t, q);
-            }
             summarizer.event(&event.name, event.t, event.y.as_slice(), &event.quantities);
-        }
-        for (t, q) in samples {
-            summarizer.sample(*t, q);
         }
         Ok((run, summarizer.finish()))
     }
