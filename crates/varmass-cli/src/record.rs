@@ -9,6 +9,7 @@ use anyhow::{Context as _, Result};
 
 use crate::output::csv::CsvWriter;
 use crate::output::labelled;
+use crate::output::path_plot;
 use crate::output::plot::PlotFormat;
 use crate::output::plot::{self, Panel, Thinned, MAX_PANELS};
 use crate::output::summary::{self, EventEntry, FinalEntry, InitialEntry, Summary};
@@ -49,6 +50,8 @@ pub struct Recorder {
     csv: Option<CsvWriter>,
     /// Which columns of `row` are plotted, and their samples.
     plot: Option<(Vec<usize>, Thinned)>,
+    /// The columns of a path's east, north and height, and their samples.
+    path: Option<([usize; 3], Thinned)>,
     events: Vec<EventEntry>,
     /// The first sample: the start of the run.
     initial: Option<InitialEntry>,
@@ -73,6 +76,16 @@ impl Recorder {
             .chain(&diagnostic_quantities)
             .cloned()
             .collect();
+        let path = match (folder, scenario.simulation.path_columns()) {
+            (Some(_), Some(names)) if !scenario.output.formats.is_empty() => {
+                let find = |name: &str| columns.iter().position(|q| q.name == name);
+                match (find(names[0]), find(names[1]), find(names[2])) {
+                    (Some(e), Some(n), Some(h)) => Some(([e, n, h], Thinned::new(3))),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
         let (csv, plot) = match folder {
             Some(folder) => {
                 let path = folder.join("trajectory.csv");
@@ -109,6 +122,7 @@ impl Recorder {
             scope: scenario.scope(),
             csv,
             plot,
+            path,
             events: Vec::new(),
             initial: None,
             progress,
@@ -174,6 +188,9 @@ impl Recorder {
                     action: a.action.clone(),
                 })
                 .collect(),
+            report: serde_json::Map::new(),
+            report_text: Vec::new(),
+            warnings: Vec::new(),
             text_hidden: self
                 .quantities
                 .iter()
@@ -182,6 +199,11 @@ impl Recorder {
                 .collect(),
         };
         summary.notes = scenario.simulation.notes(&summary);
+        if let Some(report) = scenario.simulation.report() {
+            summary.report.insert(report.name, report.json);
+            summary.report_text = report.text;
+            summary.warnings = report.warnings;
+        }
         summary
     }
 
@@ -222,6 +244,21 @@ impl Recorder {
             for format in formats {
                 let path = folder.join(format!("plot.{}", format.extension()));
                 plot::draw(&path, *format, &title, &panels, &events)?;
+            }
+        }
+        if let Some((_, buffer)) = &self.path {
+            let (east, north, height) = (buffer.points(0), buffer.points(1), buffer.points(2));
+            let samples: Vec<(f64, f64, f64)> = east
+                .iter()
+                .zip(&north)
+                .zip(&height)
+                .map(|((e, n), h)| (e.1, n.1, h.1))
+                .collect();
+            let panels = path_plot::panels(&samples);
+            let title = format!("{} ({}): path", summary.scenario, summary.kind);
+            for format in formats {
+                let path = folder.join(format!("path.{}", format.extension()));
+                path_plot::draw(&path, *format, &title, &panels)?;
             }
         }
         Ok(())
@@ -272,6 +309,9 @@ impl RunObserver for Recorder {
         self.row[offset..].copy_from_slice(&self.diagnostic_values);
         if let Some(csv) = &mut self.csv {
             csv.row(t, &self.row);
+        }
+        if let Some((columns, buffer)) = &mut self.path {
+            buffer.push(t, &columns.map(|i| self.row[i]));
         }
         if let Some((indices, buffer)) = &mut self.plot {
             let mut selected = [0.0; MAX_PANELS];

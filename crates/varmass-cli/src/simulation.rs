@@ -146,6 +146,16 @@ pub trait Simulation {
     fn notes(&self, _summary: &crate::output::summary::Summary) -> Vec<String> {
         Vec::new()
     }
+    /// The columns (variables or quantities) of the east, north and height
+    /// coordinates of a path to draw in `path.svg`, when the kind has one.
+    fn path_columns(&self) -> Option<[&'static str; 3]> {
+        None
+    }
+    /// The kind's own summary of its last run (a flight's apogee, maxima
+    /// and landing), when it has one.
+    fn report(&self) -> Option<crate::output::summary::KindReport> {
+        None
+    }
     /// Runs from the initial state, reporting to `observer`. The model's
     /// systems include `events` after their own events.
     fn run(

@@ -42,10 +42,12 @@
 //! height RocketPy reports).
 
 mod parts;
+mod report;
 
 use varmass::environment::{Atmosphere, Environment, EnvironmentSpec, GravityModel, Wind};
 use varmass::flight::{
-    Flight, LaunchRail, Parachute, ParachuteTrigger, RocketBody, RocketFlight, APOGEE,
+    Flight, FlightSummarizer, FlightSummary, LaunchRail, Parachute, ParachuteTrigger, RocketBody,
+    RocketFlight,
 };
 use varmass::model::rigid::RigidBodySystem;
 use varmass::model::{Augmented, Model};
@@ -54,7 +56,7 @@ use crate::error::SolveFailure;
 use crate::kinds::laws;
 use crate::kinds::model::ModelRunner;
 use crate::number::format_number;
-use crate::output::summary::Summary;
+use crate::output::summary::KindReport;
 use crate::scenario::reader::{Node, Result, Table};
 use crate::scenario::Context;
 use crate::simulation::{Quantity, RunEnd, RunObserver, RunSettings, Simulation, UserEvents};
@@ -99,6 +101,8 @@ pub struct RocketFlightSimulation {
     span: (f64, f64),
     /// The built flight (where its centre of dry mass is).
     flight: Flight,
+    /// The summary of the last run that was sampled.
+    last: Option<FlightSummary>,
 }
 
 impl std::fmt::Debug for RocketFlightSimulation {
@@ -287,18 +291,8 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
         variables,
         span: (start, t_end),
         flight: built,
+        last: None,
     }))
-}
-
-impl RocketFlightSimulation {
-    /// The state of an event of the summary, in state order.
-    fn state_of(&self, values: &crate::output::summary::Values) -> Option<Vec<f64>> {
-        self.variables
-            .iter()
-            .take(13)
-            .map(|q| values.get(&q.name).and_then(serde_json::Value::as_f64))
-            .collect()
-    }
 }
 
 impl Simulation for RocketFlightSimulation {
@@ -310,40 +304,34 @@ impl Simulation for RocketFlightSimulation {
         self.span
     }
 
-    /// The height, the vertical speed, the rates and the propellant.
+    /// The height, speed and Mach number of the flight, its angle of
+    /// attack and static margin, the thrust, the dynamic pressure and the
+    /// drag (theory §9.5).
     fn default_plots(&self) -> Vec<String> {
-        self.variables
-            .iter()
-            .filter(|q| {
-                matches!(q.name.as_str(), "z" | "vz")
-                    || q.name.starts_with("omega")
-                    || q.name.starts_with("m_")
-            })
-            .map(|q| q.name.clone())
-            .collect()
+        [
+            "height",
+            "speed",
+            "mach",
+            "angle_of_attack",
+            "static_margin",
+            "thrust",
+            "dynamic_pressure",
+            "drag_force",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    /// The ground track and the height against the distance (`path.svg`).
+    fn path_columns(&self) -> Option<[&'static str; 3]> {
+        Some(["x", "y", "height"])
     }
 
     crate::model_kind_methods!();
 
-    /// The centre of dry mass's height and place at apogee (RocketPy's
-    /// apogee is this height above the ground).
-    fn notes(&self, summary: &Summary) -> Vec<String> {
-        summary
-            .events
-            .iter()
-            .filter(|e| e.name == APOGEE)
-            .filter_map(|e| {
-                let y = self.state_of(&e.state)?;
-                let p = self.flight.dry_centre_position_m(&y);
-                Some(format!(
-                    "apogee of the centre of dry mass: {} m above the ground at t = {} s (x = {} m, y = {} m)",
-                    format_number(p.z),
-                    format_number(e.t),
-                    format_number(p.x),
-                    format_number(p.y)
-                ))
-            })
-            .collect()
+    /// The flight's summary of the last run (theory §9.5).
+    fn report(&self) -> Option<KindReport> {
+        self.last.as_ref().map(report::report)
     }
 
     fn run(
@@ -352,7 +340,31 @@ impl Simulation for RocketFlightSimulation {
         events: &UserEvents,
         observer: &mut dyn RunObserver,
     ) -> std::result::Result<RunEnd, SolveFailure> {
-        self.runner
-            .run(self.span.1, &self.variables, settings, events, observer)
+        if !observer.wants_samples() {
+            return self
+                .runner
+                .run(self.span.1, &self.variables, settings, events, observer);
+        }
+        let quantities = self.quantities();
+        let names: Vec<&str> = quantities.iter().map(|q| q.name.as_str()).collect();
+        let summarizer =
+            FlightSummarizer::new(&self.flight, &names).ok_or_else(|| SolveFailure {
+                message: "the flight's quantities are missing".into(),
+                t: self.span.0,
+                state: Vec::new(),
+            })?;
+        let mut summarizing = report::Summarizing {
+            inner: observer,
+            summarizer,
+        };
+        let end = self.runner.run(
+            self.span.1,
+            &self.variables,
+            settings,
+            events,
+            &mut summarizing,
+        )?;
+        self.last = Some(summarizing.summarizer.finish());
+        Ok(end)
     }
 }

@@ -1,5 +1,6 @@
 //! What `varmass run --out DIR` writes: `trajectory.csv` ([`csv`]),
-//! `summary.json` ([`summary`]) and plots ([`plot`]), into a temporary
+//! `summary.json` ([`summary`]) and plots ([`plot`], and a flight's
+//! [`path_plot`]), into a temporary
 //! sibling folder that replaces DIR only when everything is written, and
 //! only if DIR is a previous output ([`staging`]), so an existing DIR is
 //! never left half-written nor anything else in it lost. `varmass motor
@@ -7,6 +8,7 @@
 
 pub mod csv;
 pub mod interrupt;
+pub mod path_plot;
 pub mod plot;
 pub mod staging;
 pub mod summary;

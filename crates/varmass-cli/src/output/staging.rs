@@ -37,6 +37,8 @@ pub const OUTPUT_FILES: &[&str] = &[
     "summary.json",
     "plot.svg",
     "plot.png",
+    "path.svg",
+    "path.png",
     "motor.json",
     "thrust.svg",
     "thrust.png",

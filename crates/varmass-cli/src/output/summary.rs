@@ -9,6 +9,8 @@
 //!   "events": [ { "name": "apogee", "t": 27.7, "state": { "x": ..., "v": ... } } ],
 //!   "final": { "t": ..., "stop": "apogee", "state": { ... } },
 //!   "stats": { "rhs_evals": ..., "steps_accepted": ..., "steps_rejected": ... },
+//!   "flight": { ... },                         # a kind's own summary, if any
+//!   "warnings": [ "..." ],                     # only when there are any
 //!   "notes": [ "..." ] }                       # only when there are any
 //! ```
 //! State keys are the model's variable names, in state order; events are
@@ -55,10 +57,34 @@ pub struct Summary {
     /// The actions events ran, in order; absent when there were none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub actions: Vec<ActionEntry>,
+    /// The kind's own summary under its name (`"flight": { ... }`); absent
+    /// when the kind has none.
+    #[serde(flatten)]
+    pub report: Map<String, Value>,
+    /// Its lines in the text summary.
+    #[serde(skip)]
+    pub report_text: Vec<String>,
+    /// What the reader should look at (a negative stability margin at rail
+    /// exit, a parachute that never opened); absent when there is nothing.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// Quantities the text summary leaves out (they are in the JSON and the
     /// CSV): the model's many published quantities beyond its classic few.
     #[serde(skip)]
     pub text_hidden: Vec<String>,
+}
+
+/// A kind's own summary of a run ([`Simulation::report`](crate::simulation::Simulation::report)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KindReport {
+    /// Its key in `summary.json` (`flight`).
+    pub name: String,
+    /// Its JSON value.
+    pub json: Value,
+    /// Its lines in the text summary, under `name:`.
+    pub text: Vec<String>,
+    /// Warnings for the reader.
+    pub warnings: Vec<String>,
 }
 
 /// One action that an event ran.
@@ -238,6 +264,15 @@ impl Summary {
             "\nsolver: {} right-hand-side evaluations, {} steps accepted, {} rejected\n",
             self.stats.rhs_evals, self.stats.steps_accepted, self.stats.steps_rejected
         ));
+        if let Some(name) = self.report.keys().next() {
+            out.push_str(&format!("{name}:\n"));
+            for line in &self.report_text {
+                out.push_str(&format!("  {line}\n"));
+            }
+        }
+        for warning in &self.warnings {
+            out.push_str(&format!("warning: {warning}\n"));
+        }
         for note in &self.notes {
             out.push_str(&format!("note: {note}\n"));
         }

@@ -11,7 +11,9 @@ use varmass::integrate::{DynState, NoObserver, Options, Solver, State};
 use varmass::model::simulate;
 
 use crate::calisto;
-use crate::common::{event, example, place, refused_at, relative, repository, varmass};
+use crate::common::{
+    event, example, number, place, refused_at, relative, repository, run_example_out, varmass,
+};
 
 /// RocketPy 1.13.0's apogee of Calisto, m above the ground.
 const ROCKETPY_APOGEE_AGL_M: f64 = 3305.571;
@@ -80,11 +82,28 @@ fn calisto_example_reaches_rocketpys_apogee_and_is_the_librarys_flight() {
         100.0 * difference
     );
     assert!(difference < 0.005, "apogee {} m", top.z);
-    let notes = summary["notes"].to_string();
+    // The summary's `flight` object: the centre of dry mass's apogee, as
+    // RocketPy reports it, and the landing, from the same run.
+    let flight = &summary["flight"];
+    let reported = flight["apogee"]["height_m"].as_f64().unwrap();
     assert!(
-        notes.contains("apogee of the centre of dry mass: 3305.78"),
-        "{notes}"
+        relative(reported, top.z) < 1e-12,
+        "{reported} against {}",
+        top.z
     );
+    let altitude = flight["apogee"]["altitude_m"].as_f64().unwrap();
+    assert!(relative(altitude, top.z + 1400.0) < 1e-12);
+    let library_landing = run.events.iter().find(|e| e.name == LANDING).unwrap();
+    let landed = built.dry_centre_position_m(library_landing.y.as_slice());
+    let east = flight["landing"]["east_m"].as_f64().unwrap();
+    assert!(
+        (east - landed.x).abs() < 1e-6,
+        "{east} against {}",
+        landed.x
+    );
+    assert_eq!(flight["parachutes"][0]["name"], "drogue");
+    assert!(flight["max_mach"]["value"].as_f64().unwrap() > 0.85);
+    assert!(summary.get("warnings").is_none(), "{}", summary["warnings"]);
 
     for name in [APOGEE, LANDING] {
         let library = run.events.iter().find(|e| e.name == name).unwrap();
@@ -145,4 +164,91 @@ fn missing_drag_file_is_refused_at_its_name_with_its_path() {
         column,
         &["drag curve", "no-such-drag.csv"],
     );
+}
+
+#[test]
+fn calisto_run_prints_the_flight_summary_and_draws_its_path() {
+    let (_dir, out, ran) = run_example_out("calisto", "rocket-flight-out");
+    for line in [
+        "flight:",
+        "rail exit",
+        "apogee",
+        "m above the ground",
+        "max Mach",
+        "max angle of attack",
+        "static margin",
+        "drogue",
+        "landing",
+    ] {
+        assert!(ran.stdout.contains(line), "{line} in {}", ran.stdout);
+    }
+    assert!(!ran.stdout.contains("warning:"), "{}", ran.stdout);
+    for file in [
+        "trajectory.csv",
+        "summary.json",
+        "plot.svg",
+        "path.svg",
+        "path.png",
+    ] {
+        let path = out.join(file);
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        assert!(size > 1000, "{} has {size} bytes", path.display());
+    }
+    // The trajectory has the flight's columns, and its `height` at the
+    // apogee row is the summary's.
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for column in [
+        "height [m]",
+        "mach,",
+        "angle_of_attack [deg]",
+        "static_margin [cal]",
+        "dynamic_pressure [Pa]",
+        "precession [deg]",
+    ] {
+        assert!(header.contains(column), "{column} in {header}");
+    }
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let names: Vec<&str> = header.split(',').collect();
+    let height = names.iter().position(|n| *n == "height [m]").unwrap();
+    let highest = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(height).unwrap().parse::<f64>().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let apogee = number(&summary, "/flight/apogee/height_m");
+    assert!(
+        relative(highest, apogee) < 1e-12,
+        "{highest} against {apogee}"
+    );
+}
+
+#[test]
+fn a_rocket_without_fins_flies_to_the_ground_with_a_warning() {
+    let text = calisto_text(|t| {
+        let start = t
+            .find("[[rocket_flight.surfaces]]\ntype = \"fins\"")
+            .unwrap();
+        let end = start + 1 + t[start + 1..].find("[[rocket_flight.surfaces]]").unwrap();
+        format!("{}{}", &t[..start], &t[end..])
+    });
+    assert!(!text.contains("\"fins\""));
+    let dir = crate::common::scratch("rocket-flight-unstable");
+    std::fs::write(dir.join("s.toml"), &text).unwrap();
+    let ran = crate::common::varmass_in(&dir, &["run", "s.toml"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(
+        ran.stdout
+            .contains("warning: the stability margin at rail exit is negative"),
+        "{}",
+        ran.stdout
+    );
+    let summary = crate::common::run_json_text("rocket-flight-unstable-json", &text);
+    assert_eq!(summary["final"]["stop"], "landing");
+    assert!(number(&summary, "/flight/rail_exit/stability_margin_calibres") < 0.0);
+    assert!(summary["warnings"][0]
+        .as_str()
+        .unwrap()
+        .contains("negative"));
 }
