@@ -252,3 +252,20 @@ fn a_rocket_without_fins_flies_to_the_ground_with_a_warning() {
         .unwrap()
         .contains("negative"));
 }
+
+#[test]
+fn a_motor_longer_than_the_rocket_is_refused() {
+    let text = calisto_text(|t| t.replace("grains = { count = 5,", "grains = { count = 25,"));
+    let (line, column) = place(&text, "[rocket_flight]\n");
+    refused_at(
+        "rocket-flight-long-motor",
+        &text,
+        line,
+        column,
+        &[
+            "motor is 3.1200 m long",
+            "longer than the rocket",
+            "2.5327 m",
+        ],
+    );
+}

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::report::{flight_report, ReportInputs};
 use super::summary::FlightSummarizer;
 use super::{ParachuteTrigger, RocketFlight};
-use crate::aero::{Air, BodyMotion, Propulsion};
+use crate::aero::{Air, BodyMotion, Propulsion, Surface};
 use crate::integrate::Crossing;
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
 use crate::model::rigid::{
@@ -206,8 +206,70 @@ impl RocketFlight {
         }))
     }
 
+    /// The rocket's extent on its axis from its surfaces, (aft end, nose
+    /// tip), m: the highest nose tip, tail top or fin leading edge, and the
+    /// lowest nose base, tail bottom or fin root trailing edge. `None`
+    /// without surfaces.
+    pub fn rocket_extent_m(&self) -> Option<(f64, f64)> {
+        let (mut aft, mut tip) = (f64::INFINITY, f64::NEG_INFINITY);
+        for surface in self.rocket.aerodynamics.surfaces() {
+            let (top, bottom) = match surface {
+                Surface::Nose(n) => (n.position_m, n.position_m - n.length_m),
+                Surface::Tail(t) => (t.position_m, t.position_m - t.length_m),
+                Surface::TrapezoidalFins(f) => (f.position_m, f.position_m - f.root_chord_m),
+                Surface::EllipticalFins(f) => (f.position_m, f.position_m - f.root_chord_m),
+            };
+            tip = tip.max(top);
+            aft = aft.min(bottom);
+        }
+        (tip > aft).then_some((aft, tip))
+    }
+
+    /// The motor's extent on the rocket's axis, (aft end, forward end), m:
+    /// its nozzle and its grains' column (count · height + (count − 1) ·
+    /// separation about the grains' centre).
+    pub fn motor_extent_m(&self) -> (f64, f64) {
+        let origin = self.rocket.motor_position_m;
+        let grains = self.motor.grains();
+        let column = f64::from(grains.count) * grains.initial_height_m
+            + f64::from(grains.count.saturating_sub(1)) * grains.separation_m;
+        let centre = origin + grains.position_m;
+        let nozzle = origin + self.motor.nozzle().position_m;
+        (
+            nozzle.min(centre - 0.5 * column),
+            nozzle.max(centre + 0.5 * column),
+        )
+    }
+
+    /// Refuses a motor longer than the rocket, or reaching ahead of its
+    /// nose tip (a nozzle may stand out behind the tail).
+    fn check_motor_fits(&self) -> Result<(), ModelError> {
+        let Some((aft, tip)) = self.rocket_extent_m() else {
+            return Ok(());
+        };
+        let (low, high) = self.motor_extent_m();
+        let reason = if high - low > tip - aft {
+            format!(
+                "the motor is {:.4} m long from its nozzle to its grains' forward end, longer than the rocket ({:.4} m from its aft end to its nose tip)",
+                high - low,
+                tip - aft
+            )
+        } else if high > tip {
+            format!(
+                "the motor's forward end (axis coordinate {high:.4} m) is ahead of the nose tip ({tip:.4} m)"
+            )
+        } else {
+            return Ok(());
+        };
+        Err(ModelError::Inconsistent {
+            parameter: "motor position".into(),
+            reason,
+        })
+    }
+
     /// Builds the rigid body and its events (module docs).
     pub fn build(&self) -> Result<Flight, ModelError> {
+        self.check_motor_fits()?;
         let motor = &self.motor;
         let env = Arc::new(self.environment.clone());
         let dry = self.dry_part();
