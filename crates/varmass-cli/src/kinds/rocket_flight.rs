@@ -4,7 +4,9 @@
 //! mass element and stream, the aerodynamics as a load, the rail and the
 //! parachutes as phases — with RocketPy's inputs (its `SolidMotor`,
 //! `Rocket`, `Environment` and `Flight` arguments, in SI units; lengths on
-//! the rocket's axis grow towards the nose).
+//! the rocket's axis grow towards the nose, or towards the tail with
+//! `orientation = "nose_to_tail"`, turned into the library's convention at
+//! read time by `site::Orientation`).
 //!
 //! ```toml
 //! [rocket_flight]
@@ -13,16 +15,18 @@
 //! mass = 14.426                       # kg, without the motor
 //! inertia = [6.321, 6.321, 0.034]     # kg m^2, about the centre of mass without the motor
 //! centre_of_mass_without_motor = 0.0  # m
-//! power_off_drag = "../data/rocketpy/powerOffDragCurve.csv"   # mach, cd
+//! power_off_drag = "../data/rocketpy/powerOffDragCurve.csv"   # mach, cd; or a constant
 //! power_on_drag = "../data/rocketpy/powerOnDragCurve.csv"
+//! orientation = "tail_to_nose"        # or "nose_to_tail"
 //! atmosphere = "isa"                  # "us1976", or { profile = "weather.csv" }
+//! wind = [0.0, 0.0]                   # m/s east, north; or "profile" (the profile's u, v)
 //! gravity = "somigliana"              # or a number, m/s^2
 //! elevation = 1400.0                  # m above sea level
 //! latitude = 32.990254                # degrees
 //! earth_rotation = true               # the Coriolis force
 //! aerodynamics = true
-//! rail = { length = 5.2, inclination = 85.0, heading = 0.0, upper_button = 0.0818, button_angle = 45.0 }
-//! motor = { file = "...eng", grains = { .. }, grains_position = 0.397, dry_mass = 1.815, ... }
+//! rail = { length = 5.2, inclination = 85.0, heading = 0.0, upper_button = 0.0818, lower_button = -0.6182, button_angle = 45.0 }
+//! motor = { file = "...eng", burn_time = 3.9, grains = { .. }, grains_position = 0.397, dry_mass = 1.815, ... }
 //!
 //! [[rocket_flight.surfaces]]
 //! type = "nose"                       # "fins", "tail"
@@ -42,11 +46,9 @@
 //! height RocketPy reports).
 
 mod parts;
+mod site;
 
-use varmass::environment::{Atmosphere, Environment, EnvironmentSpec, GravityModel, Wind};
-use varmass::flight::{
-    Flight, LaunchRail, Parachute, ParachuteTrigger, RocketBody, RocketFlight, APOGEE,
-};
+use varmass::flight::{Flight, Parachute, ParachuteTrigger, RocketBody, RocketFlight, APOGEE};
 use varmass::model::rigid::RigidBodySystem;
 use varmass::model::{Augmented, Model};
 
@@ -70,23 +72,16 @@ pub const KEYS: &[&str] = &[
     "power_on_drag",
     "surfaces",
     "motor",
+    "orientation",
     "atmosphere",
     "gravity",
+    "wind",
     "elevation",
     "latitude",
     "earth_rotation",
     "aerodynamics",
     "rail",
     "parachutes",
-];
-
-/// Keys of `rail = { ... }`.
-const RAIL_KEYS: &[&str] = &[
-    "length",
-    "inclination",
-    "heading",
-    "upper_button",
-    "button_angle",
 ];
 
 /// Keys of a parachute.
@@ -124,8 +119,9 @@ fn unit(name: &str) -> &'static str {
 /// Reads `[rocket_flight]` into the library's [`RocketFlight`].
 pub fn read_flight(table: &Table<'_>, context: &Context<'_>) -> Result<RocketFlight> {
     let radius = laws::positive_constant(&table.required("radius", "0.0635  # m")?, context)?;
+    let axis = site::Orientation::read(table, "orientation", site::ROCKET_ORIENTATIONS)?;
     let motor_node = table.required("motor", "{ file = \"motor.eng\", grains = { .. }, .. }")?;
-    let (motor, motor_position) = parts::read_motor(&motor_node, context)?;
+    let (motor, motor_position) = parts::read_motor(&motor_node, context, axis)?;
     let rocket = RocketBody {
         mass_kg: laws::positive_constant(&table.required("mass", "14.426  # kg")?, context)?,
         inertia_kg_m2: parts::moments(
@@ -133,16 +129,17 @@ pub fn read_flight(table: &Table<'_>, context: &Context<'_>) -> Result<RocketFli
             context,
         )?,
         center_of_mass_without_motor_m: match table.get("centre_of_mass_without_motor") {
-            Some(node) => context.constant(&node)?,
+            Some(node) => axis.axis_m(context.constant(&node)?),
             None => 0.0,
         },
         motor_position_m: motor_position,
-        aerodynamics: parts::read_aerodynamics(table, context, radius)?,
+        aerodynamics: parts::read_aerodynamics(table, context, radius, axis)?,
     };
-    let environment = read_environment(table, context)?;
-    let rail = read_rail(
+    let environment = site::read_environment(table, context)?;
+    let rail = site::read_rail(
         &table.required("rail", "{ length = 5.2, inclination = 85.0 }")?,
         context,
+        axis,
     )?;
     let mut flight = RocketFlight::new(rocket, motor, environment, rail);
     if let Some(node) = table.get("parachutes") {
@@ -165,82 +162,6 @@ pub fn read_flight(table: &Table<'_>, context: &Context<'_>) -> Result<RocketFli
         flight = flight.aerodynamics(node.boolean()?);
     }
     Ok(flight)
-}
-
-/// `atmosphere`, `gravity`, `elevation`, `latitude`.
-fn read_environment(table: &Table<'_>, context: &Context<'_>) -> Result<Environment> {
-    let atmosphere = match table.get("atmosphere") {
-        None => Atmosphere::Isa,
-        Some(node) if matches!(node.value, toml::de::DeValue::Table(_)) => {
-            let t = node.table(&["profile"])?;
-            let file = t.required("profile", "\"weather.csv\"")?;
-            let path = parts::file_path(&file, "weather profile", "a weather-profile CSV")?;
-            Atmosphere::Profile(std::sync::Arc::new(
-                crate::kinds::laws::weather::read_weather_profile(&path)?,
-            ))
-        }
-        Some(node) => match node.choice(&["isa", "us1976"])? {
-            "us1976" => Atmosphere::Us1976,
-            _ => Atmosphere::Isa,
-        },
-    };
-    let gravity = match table.get("gravity") {
-        None => GravityModel::Somigliana,
-        Some(node) if matches!(node.value, toml::de::DeValue::String(_)) => {
-            node.choice(&["somigliana"])?;
-            GravityModel::Somigliana
-        }
-        Some(node) => GravityModel::Constant {
-            gravity_m_s2: laws::positive_constant(&node, context)?,
-        },
-    };
-    let number = |key: &str| -> Result<f64> {
-        match table.get(key) {
-            Some(node) => context.constant(&node),
-            None => Ok(0.0),
-        }
-    };
-    Environment::new(EnvironmentSpec {
-        atmosphere,
-        gravity,
-        wind: Wind::calm(),
-        elevation_m: number("elevation")?,
-        latitude_deg: number("latitude")?,
-    })
-    .map_err(|e| table.error(format!("the environment cannot be built: {e}")))
-}
-
-/// `rail = { length, inclination, heading, upper_button, button_angle }`.
-fn read_rail(node: &Node<'_>, context: &Context<'_>) -> Result<LaunchRail> {
-    let t = node.table(RAIL_KEYS)?;
-    let optional = |key: &str, default: f64| -> Result<f64> {
-        match t.get(key) {
-            Some(n) => context.constant(&n),
-            None => Ok(default),
-        }
-    };
-    let inclination = optional("inclination", 90.0)?;
-    if !(inclination > 0.0 && inclination <= 90.0) {
-        let message = format!(
-            "a rail inclined {}° above the horizontal",
-            format_number(inclination)
-        );
-        let error = match t.get("inclination") {
-            Some(n) => n.error(message),
-            None => t.error(message),
-        };
-        return Err(error.expected("an inclination above 0 and at most 90 degrees"));
-    }
-    Ok(LaunchRail {
-        length_m: laws::non_negative_constant(&t.required("length", "5.2  # m")?, context)?,
-        inclination_deg: inclination,
-        heading_deg: optional("heading", 0.0)?,
-        upper_button_position_m: match t.get("upper_button") {
-            Some(n) => Some(context.constant(&n)?),
-            None => None,
-        },
-        button_angle_deg: optional("button_angle", 45.0)?,
-    })
 }
 
 /// A parachute: `name`, `cd_s`, `trigger` ("apogee" or a height), `lag`.

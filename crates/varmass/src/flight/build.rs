@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::{ParachuteTrigger, RocketFlight};
 use crate::aero::{Air, BodyMotion, Propulsion};
+use crate::environment::{SiteWind, Wind};
 use crate::integrate::Crossing;
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
 use crate::model::rigid::{
@@ -265,17 +266,28 @@ impl RocketFlight {
             body = body.named_load(AERODYNAMICS, self.aerodynamic_load(env.clone()));
         }
         for chute in &self.parachutes {
-            body = body
-                .named_force(
-                    &chute.name,
-                    Force::Drag {
-                        drag_coefficient: chute.drag_area_m2,
-                        reference_area_m2: 1.0,
-                        density: Density::Atmosphere(env.site_atmosphere()),
-                        wind_m_s: env.wind_at(0.0).east_north_up_m_s(),
+            let density = Density::Atmosphere(env.site_atmosphere());
+            // The canopy's drag in the wind at the rocket's height (V.66),
+            // (V.47), as RocketPy's `u_dot_parachute`; a constant wind is
+            // the cheaper `Force::Drag`.
+            let drag = match env.wind() {
+                Wind::Constant(w) => Force::Drag {
+                    drag_coefficient: chute.drag_area_m2,
+                    reference_area_m2: 1.0,
+                    density,
+                    wind_m_s: w.east_north_up_m_s(),
+                },
+                wind => Force::drag_in_wind(
+                    chute.drag_area_m2,
+                    1.0,
+                    density,
+                    SiteWind {
+                        wind: wind.clone(),
+                        elevation_m: env.elevation_m(),
                     },
-                )
-                .force_off(&chute.name);
+                ),
+            };
+            body = body.named_force(&chute.name, drag).force_off(&chute.name);
         }
         let centre = dry_centre;
         let watch = |name: &str, stop, f: Arc<dyn Fn(&BodyKinematics<'_>) -> f64 + Send + Sync>| {

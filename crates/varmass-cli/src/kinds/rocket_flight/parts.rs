@@ -1,13 +1,20 @@
-//! The parts of a `[rocket_flight]`: the motor (its thrust file, grains,
-//! dry parts and nozzle), the aerodynamic surfaces and the drag curves.
+//! The parts of a `[rocket_flight]`: the motor (its thrust file cut to its
+//! `burn_time`, grains, dry parts and nozzle, in its own `orientation`),
+//! the aerodynamic surfaces (theory §9.3, (V.50)–(V.59)) and the drag
+//! curves or constant drag coefficients. Axis coordinates are turned into
+//! the library's `tail_to_nose` (and the motor's
+//! `nozzle_to_combustion_chamber`) as they are read.
 
 use std::path::PathBuf;
 
 use varmass::aero::{Aerodynamics, DragCurve, NoseCone, NoseShape, Sweep, Tail, TrapezoidalFins};
 use varmass::model::Dimension;
-use varmass::motor::{BatesGrains, DryParts, Nozzle, SolidMotor};
+use varmass::motor::{BatesGrains, DryParts, Nozzle, SolidMotor, ThrustCurve};
 
+use super::site::{Orientation, MOTOR_ORIENTATIONS};
+use crate::error::did_you_mean;
 use crate::kinds::laws;
+use crate::number::format_number;
 use crate::scenario::reader::{Node, Result, Table};
 use crate::scenario::Context;
 use crate::source::Source;
@@ -15,6 +22,8 @@ use crate::source::Source;
 /// Keys of `motor = { ... }`.
 pub const MOTOR_KEYS: &[&str] = &[
     "file",
+    "burn_time",
+    "orientation",
     "grains",
     "grains_position",
     "dry_mass",
@@ -49,6 +58,7 @@ const SURFACES: &[(&str, &[&str])] = &[
             "sweep_length",
             "sweep_angle",
             "cant_angle",
+            "radius",
             "position",
         ],
     ),
@@ -58,14 +68,66 @@ const SURFACES: &[(&str, &[&str])] = &[
     ),
 ];
 
-/// Nose shapes, as RocketPy spells them (`von karman` with an underscore).
+/// Nose shapes by their canonical spelling (what the docs and messages
+/// show). Any spelling that reduces to the same letters is accepted, as
+/// RocketPy accepts its `kind` whatever the case and spaces: see
+/// [`nose_shape_key`].
 const NOSE_SHAPES: &[(&str, NoseShape)] = &[
     ("conical", NoseShape::Conical),
     ("ogive", NoseShape::Ogive),
     ("tangent_ogive", NoseShape::TangentOgive),
     ("von_karman", NoseShape::VonKarman),
     ("lv_haack", NoseShape::LvHaack),
+    ("elliptical", NoseShape::Elliptical),
+    ("parabolic", NoseShape::Parabolic),
 ];
+
+/// Other spellings (reduced by [`nose_shape_key`]): RocketPy's `"tangent"`
+/// is its tangent ogive (the same branch as its `"ogive"`).
+const NOSE_ALIASES: &[(&str, NoseShape)] = &[("tangent", NoseShape::TangentOgive)];
+
+/// A nose shape's spelling reduced to its lower-case letters and digits:
+/// `"von karman"`, `"vonKarman"`, `"Von-Karman"` and `"von_karman"` are all
+/// `vonkarman`, `"lvhaack"` and `"LV Haack"` are `lvhaack` (RocketPy lowers
+/// the case and drops spaces; varmass also drops `_` and `-`).
+fn nose_shape_key(spelling: &str) -> String {
+    spelling
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric())
+        .map(|c| c.to_ascii_lowercase())
+        .collect()
+}
+
+/// `shape` of a nose: one of [`NOSE_SHAPES`] or [`NOSE_ALIASES`] in any
+/// spelling that reduces to it; anything else is refused at the value
+/// with the canonical spellings and the nearest of them.
+fn read_nose_shape(node: &Node<'_>) -> Result<NoseShape> {
+    let given = node.string()?;
+    let key = nose_shape_key(given);
+    let found = NOSE_SHAPES
+        .iter()
+        .chain(NOSE_ALIASES)
+        .find(|(name, _)| nose_shape_key(name) == key);
+    if let Some((_, shape)) = found {
+        return Ok(*shape);
+    }
+    let names: Vec<&str> = NOSE_SHAPES.iter().map(|(n, _)| *n).collect();
+    let nearest = did_you_mean(
+        &given.to_ascii_lowercase(),
+        NOSE_SHAPES.iter().chain(NOSE_ALIASES).map(|(n, _)| *n),
+    );
+    Err(node
+        .error(format!(
+            "`{}` cannot be \"{}\": not a nose shape",
+            node.path,
+            crate::error::shown(given)
+        ))
+        .expected(format!(
+            "one of {} (RocketPy's spellings such as \"tangent\", \"von karman\" or \"lvhaack\" too)",
+            crate::scenario::reader::quoted_list(&names)
+        ))
+        .maybe_help(nearest))
+}
 
 /// The file named by the string `node`, relative to the scenario's folder;
 /// a missing file is refused at the string, with the path it looked for.
@@ -109,12 +171,24 @@ pub fn moments(node: &Node<'_>, context: &Context<'_>) -> Result<[f64; 3]> {
 }
 
 /// `motor = { ... }`: a solid motor (RocketPy's `SolidMotor`), and its
-/// position on the rocket's axis (RocketPy's `add_motor(position=)`).
-pub fn read_motor(node: &Node<'_>, context: &Context<'_>) -> Result<(SolidMotor, f64)> {
+/// position on the rocket's axis (RocketPy's `add_motor(position=)`), the
+/// rocket's axis read in `axis`. The motor's own coordinates
+/// (`grains_position`, `dry_centre`, `nozzle_position`) grow as its
+/// `orientation` says; `burn_time` cuts the thrust curve as RocketPy's
+/// does (V.30), before the exhaust speed c = I/m_p (V.32) is taken from it.
+pub fn read_motor(
+    node: &Node<'_>,
+    context: &Context<'_>,
+    axis: Orientation,
+) -> Result<(SolidMotor, f64)> {
     let table = node.table(MOTOR_KEYS)?;
+    let own = Orientation::read(&table, "orientation", MOTOR_ORIENTATIONS)?;
     let file = table.required("file", "\"../data/motors/Cesaroni_M1670.eng\"")?;
     let path = file_path(&file, "motor file", "a .eng, .rse or .csv thrust file")?;
-    let curve = crate::motor_files::read(&path)?.curve;
+    let mut curve = crate::motor_files::read(&path)?.curve;
+    if let Some(burn) = table.get("burn_time") {
+        curve = read_burn_time(&burn, &curve, context)?;
+    }
     let grains_node = table.required(
         "grains",
         "{ count = 5, density = 1815, outer_radius = 0.033, inner_radius = 0.015, height = 0.12, separation = 0.005 }",
@@ -131,7 +205,7 @@ pub fn read_motor(node: &Node<'_>, context: &Context<'_>) -> Result<(SolidMotor,
             &g.required("separation", "0.005  # m")?,
             context,
         )?,
-        position_m: number(&table, "grains_position", "0.397  # m", context)?,
+        position_m: own.axis_m(number(&table, "grains_position", "0.397  # m", context)?),
     };
     let dry = DryParts {
         mass_kg: positive(&table, "dry_mass", "1.815  # kg", context)?,
@@ -139,17 +213,62 @@ pub fn read_motor(node: &Node<'_>, context: &Context<'_>) -> Result<(SolidMotor,
             &table.required("dry_inertia", "[0.125, 0.125, 0.002]")?,
             context,
         )?,
-        center_of_mass_m: number(&table, "dry_centre", "0.317  # m", context)?,
+        center_of_mass_m: own.axis_m(number(&table, "dry_centre", "0.317  # m", context)?),
     };
     let nozzle = Nozzle {
-        position_m: optional(&table, "nozzle_position", 0.0, context)?,
+        position_m: own.axis_m(optional(&table, "nozzle_position", 0.0, context)?),
         exit_radius_m: positive(&table, "nozzle_radius", "0.033  # m", context)?,
         throat_radius_m: positive(&table, "throat_radius", "0.011  # m", context)?,
     };
-    let position = number(&table, "position", "-1.255  # m", context)?;
+    let position = axis.axis_m(number(&table, "position", "-1.255  # m", context)?);
     let motor = SolidMotor::new(curve, grains, dry, nozzle)
         .map_err(|e| node.error(format!("the motor cannot be built: {e}")))?;
     Ok((motor, position))
+}
+
+/// `burn_time`: the end of the burn, s (from 0), or `[start, end]`, within
+/// the thrust file's times. The curve keeps its points strictly inside and
+/// gains the ends at their interpolated thrusts, then drops to zero
+/// (RocketPy's clipping, [`ThrustCurve::clipped`]).
+fn read_burn_time(node: &Node<'_>, curve: &ThrustCurve, context: &Context<'_>) -> Result<ThrustCurve> {
+    let (start, end, at) = match node.value {
+        toml::de::DeValue::Array(_) => {
+            let items = node.array()?;
+            if items.len() != 2 {
+                return Err(node
+                    .error(format!("`{}` has {} items", node.path, items.len()))
+                    .expected("`[start, end]` in s, or the end alone"));
+            }
+            let start = laws::non_negative_constant(&items[0], context)?;
+            (start, context.constant(&items[1])?, items[1].clone())
+        }
+        _ => (0.0, laws::positive_constant(node, context)?, node.clone()),
+    };
+    let (first, last) = (curve.burn_start_s(), curve.burn_end_s());
+    if start < first || start >= end {
+        return Err(node
+            .error(format!(
+                "a burn from {} s to {} s",
+                format_number(start),
+                format_number(end)
+            ))
+            .expected(format!(
+                "a start not before the thrust file's first time, {} s, and before the end",
+                format_number(first)
+            )));
+    }
+    if end > last {
+        return Err(at
+            .error(format!(
+                "a burn to {} s, after the thrust file's last time, {} s",
+                format_number(end),
+                format_number(last)
+            ))
+            .expected(format!("an end of the burn at most {} s", format_number(last))));
+    }
+    curve
+        .clipped(start, end)
+        .map_err(|e| node.error(format!("the thrust curve cannot be cut there: {e}")))
 }
 
 /// A drag curve: a CSV of `mach, cd` lines (RocketPy's drag files), every
@@ -199,28 +318,39 @@ pub fn read_drag_curve(node: &Node<'_>) -> Result<DragCurve> {
     DragCurve::table(points).map_err(|e| source.error(end, format!("not a drag curve: {e}")))
 }
 
+/// `power_on_drag` or `power_off_drag`: a CSV file of `mach, cd` lines
+/// (a string), or a drag coefficient >= 0 that does not depend on Mach
+/// (a number, RocketPy's `power_off_drag = 0.44`), (V.59).
+fn read_drag(node: &Node<'_>, context: &Context<'_>) -> Result<DragCurve> {
+    match node.value {
+        toml::de::DeValue::String(_) => read_drag_curve(node),
+        _ => {
+            let cd = laws::non_negative_constant(node, context)?;
+            DragCurve::constant(cd).map_err(|e| node.error(format!("not a drag coefficient: {e}")))
+        }
+    }
+}
+
 /// `[[rocket_flight.surfaces]]` with the power-on and power-off drag
-/// curves: the rocket's aerodynamics, of reference radius `radius_m`.
+/// curves: the rocket's aerodynamics, of reference radius `radius_m`, the
+/// surfaces' positions read in `axis`.
 pub fn read_aerodynamics(
     table: &Table<'_>,
     context: &Context<'_>,
     radius_m: f64,
+    axis: Orientation,
 ) -> Result<Aerodynamics> {
     let mut builder = Aerodynamics::builder(radius_m);
     let surfaces = table.required("surfaces", "[[rocket_flight.surfaces]] tables")?;
     for item in surfaces.array()? {
         let (kind, s) = laws::tagged(&item, "type", SURFACES)?;
-        let position = number(&s, "position", "1.278  # m, on the rocket's axis", context)?;
+        let position =
+            axis.axis_m(number(&s, "position", "1.278  # m, on the rocket's axis", context)?);
         builder = match kind {
             "nose" => {
-                let shape = s.required("shape", "\"von_karman\"")?;
-                let names: Vec<&str> = NOSE_SHAPES.iter().map(|(n, _)| *n).collect();
-                let chosen = shape.choice(&names)?;
+                let shape = read_nose_shape(&s.required("shape", "\"von_karman\"")?)?;
                 builder.surface(NoseCone {
-                    shape: NOSE_SHAPES
-                        .iter()
-                        .find(|(n, _)| *n == chosen)
-                        .map_or(NoseShape::VonKarman, |(_, v)| *v),
+                    shape,
                     length_m: positive(&s, "length", "0.55829  # m", context)?,
                     base_radius_m: optional(&s, "base_radius", radius_m, context)?,
                     position_m: position,
@@ -249,7 +379,13 @@ pub fn read_aerodynamics(
                     span_m: positive(&s, "span", "0.110  # m", context)?,
                     sweep,
                     cant_angle_rad: optional(&s, "cant_angle", 0.0, context)?.to_radians(),
-                    body_radius_m: radius_m,
+                    // The body's radius at the fins (RocketPy's fin
+                    // `radius`): their interference factor and roll
+                    // coefficients, (V.53)–(V.55).
+                    body_radius_m: match s.get("radius") {
+                        Some(r) => laws::positive_constant(&r, context)?,
+                        None => radius_m,
+                    },
                     position_m: position,
                     airfoil: None,
                 })
@@ -262,8 +398,9 @@ pub fn read_aerodynamics(
             }),
         };
     }
-    let on = read_drag_curve(&table.required("power_on_drag", "\"powerOnDragCurve.csv\"")?)?;
-    let off = read_drag_curve(&table.required("power_off_drag", "\"powerOffDragCurve.csv\"")?)?;
+    let example = "\"powerOnDragCurve.csv\" or a constant such as 0.44";
+    let on = read_drag(&table.required("power_on_drag", example)?, context)?;
+    let off = read_drag(&table.required("power_off_drag", example)?, context)?;
     builder
         .drag(on, off)
         .build()
