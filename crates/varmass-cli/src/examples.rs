@@ -51,4 +51,7 @@ pub const EXAMPLES: &[Example] = &[
     example!("rigid-body-rail"),
     example!("orbit-round-earth"),
     example!("calisto"),
+    example!("bella-lui"),
+    example!("ndrt-2020"),
+    example!("valetudo"),
 ];

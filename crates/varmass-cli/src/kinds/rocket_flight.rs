@@ -188,6 +188,30 @@ fn read_parachute(node: &Node<'_>, context: &Context<'_>) -> Result<Parachute> {
     })
 }
 
+/// The library's [`RocketFlight`] of the scenario file at `path`: its
+/// `[rocket_flight]` section (with its `[parameters]`) read as `varmass
+/// run` reads it, the file checked only as far as that section needs. For
+/// tests and tools that fly a scenario with the library (its events, its
+/// dense output); errors are the command line's, at their place in the file.
+pub fn load_flight(path: &std::path::Path) -> Result<RocketFlight> {
+    let source = crate::source::Source::read(path)?;
+    let root = crate::scenario::reader::parse(&source)?;
+    let mut allowed: Vec<&str> = crate::scenario::SHARED_SECTIONS.to_vec();
+    allowed.push("rocket_flight");
+    let top = Table::root(&source, &root, &allowed)?;
+    let parameters = crate::scenario::parameters::read(
+        top.get("parameters").map(|n| n.open_table()).transpose()?,
+    )?;
+    let context = Context {
+        source: &source,
+        parameters: &parameters,
+    };
+    let section = top
+        .required("rocket_flight", "a [rocket_flight] section")?
+        .table(KEYS)?;
+    read_flight(&section, &context)
+}
+
 /// Reads `[rocket_flight]`.
 pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulation>> {
     let t_end_node = table.required("t_end", "600.0  # s")?;

@@ -230,7 +230,11 @@ pub fn read_motor(
 /// the thrust file's times. The curve keeps its points strictly inside and
 /// gains the ends at their interpolated thrusts, then drops to zero
 /// (RocketPy's clipping, [`ThrustCurve::clipped`]).
-fn read_burn_time(node: &Node<'_>, curve: &ThrustCurve, context: &Context<'_>) -> Result<ThrustCurve> {
+fn read_burn_time(
+    node: &Node<'_>,
+    curve: &ThrustCurve,
+    context: &Context<'_>,
+) -> Result<ThrustCurve> {
     let (start, end, at) = match node.value {
         toml::de::DeValue::Array(_) => {
             let items = node.array()?;
@@ -264,7 +268,10 @@ fn read_burn_time(node: &Node<'_>, curve: &ThrustCurve, context: &Context<'_>) -
                 format_number(end),
                 format_number(last)
             ))
-            .expected(format!("an end of the burn at most {} s", format_number(last))));
+            .expected(format!(
+                "an end of the burn at most {} s",
+                format_number(last)
+            )));
     }
     curve
         .clipped(start, end)
@@ -344,8 +351,12 @@ pub fn read_aerodynamics(
     let surfaces = table.required("surfaces", "[[rocket_flight.surfaces]] tables")?;
     for item in surfaces.array()? {
         let (kind, s) = laws::tagged(&item, "type", SURFACES)?;
-        let position =
-            axis.axis_m(number(&s, "position", "1.278  # m, on the rocket's axis", context)?);
+        let position = axis.axis_m(number(
+            &s,
+            "position",
+            "1.278  # m, on the rocket's axis",
+            context,
+        )?);
         builder = match kind {
             "nose" => {
                 let shape = read_nose_shape(&s.required("shape", "\"von_karman\"")?)?;

@@ -64,9 +64,10 @@ impl Orientation {
         })
     }
 
-    /// A scenario coordinate, m, as the library's.
+    /// A scenario coordinate, m, as the library's (a zero as +0, so that
+    /// both readings of a file give the very same numbers).
     pub fn axis_m(self, coordinate_m: f64) -> f64 {
-        self.sign * coordinate_m
+        self.sign * coordinate_m + 0.0
     }
 }
 
@@ -87,9 +88,9 @@ pub fn read_environment(table: &Table<'_>, context: &Context<'_>) -> Result<Envi
             let t = node.table(&["profile"])?;
             let file = t.required("profile", "\"weather.csv\"")?;
             let path = parts::file_path(&file, "weather profile", "a weather-profile CSV")?;
-            Atmosphere::Profile(Arc::new(
-                crate::kinds::laws::weather::read_weather_profile(&path)?,
-            ))
+            Atmosphere::Profile(Arc::new(crate::kinds::laws::weather::read_weather_profile(
+                &path,
+            )?))
         }
         Some(node) => match node.choice(&["isa", "us1976"])? {
             "us1976" => Atmosphere::Us1976,
@@ -228,6 +229,10 @@ pub fn read_rail(node: &Node<'_>, context: &Context<'_>, axis: Orientation) -> R
         inclination_deg: inclination,
         heading_deg: optional("heading", 0.0)?,
         upper_button_position_m: upper,
-        button_angle_deg: if axis.sign < 0.0 { 360.0 - angle } else { angle },
+        button_angle_deg: if axis.sign < 0.0 {
+            360.0 - angle
+        } else {
+            angle
+        },
     })
 }
