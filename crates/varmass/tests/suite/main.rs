@@ -32,6 +32,7 @@ mod library_api;
 mod meshcherskiy_particle;
 mod motor_thrust_curves;
 mod output_sampling;
+mod parachute_wind;
 mod phase_driver_edge_cases;
 mod rigid_body_closed_forms;
 mod rigid_body_exit_models;
