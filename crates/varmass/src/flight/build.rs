@@ -7,6 +7,7 @@ use super::report::{flight_report, ReportInputs};
 use super::summary::FlightSummarizer;
 use super::{ParachuteTrigger, RocketFlight};
 use crate::aero::{Air, BodyMotion, Propulsion, Surface};
+use crate::environment::{SiteWind, Wind};
 use crate::integrate::Crossing;
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
 use crate::model::rigid::{
@@ -32,6 +33,8 @@ pub const MAX_SPEED: &str = "max_speed";
 pub const AERODYNAMICS: &str = "aerodynamics";
 /// The propellant's mass element.
 pub const PROPELLANT: &str = "propellant";
+/// The motor's exhaust stream (q = T/c, (V.62)).
+pub const EXHAUST: &str = "exhaust";
 /// The intervals of the propellant's inertia table (evenly spaced in mass).
 const PROPELLANT_INERTIA_NODES: usize = 1024;
 /// The Earth's sidereal rotation rate, rad/s (RocketPy's 2π / 86164.1 s).
@@ -207,14 +210,15 @@ impl RocketFlight {
     }
 
     /// The rocket's extent on its axis from its surfaces, (aft end, nose
-    /// tip), m: the highest nose tip, tail top or fin leading edge, and the
-    /// lowest nose base, tail bottom or fin root trailing edge. `None`
-    /// without surfaces.
+    /// tip), m: the lowest tail bottom or fin root trailing edge, and the
+    /// highest point of any surface. `None` without a tail or fins (the
+    /// body tube is no surface, so a nose alone does not tell where the
+    /// rocket ends).
     pub fn rocket_extent_m(&self) -> Option<(f64, f64)> {
         let (mut aft, mut tip) = (f64::INFINITY, f64::NEG_INFINITY);
         for surface in self.rocket.aerodynamics.surfaces() {
             let (top, bottom) = match surface {
-                Surface::Nose(n) => (n.position_m, n.position_m - n.length_m),
+                Surface::Nose(n) => (n.position_m, f64::INFINITY),
                 Surface::Tail(t) => (t.position_m, t.position_m - t.length_m),
                 Surface::TrapezoidalFins(f) => (f.position_m, f.position_m - f.root_chord_m),
                 Surface::EllipticalFins(f) => (f.position_m, f.position_m - f.root_chord_m),
@@ -222,7 +226,7 @@ impl RocketFlight {
             tip = tip.max(top);
             aft = aft.min(bottom);
         }
-        (tip > aft).then_some((aft, tip))
+        (aft.is_finite() && tip > aft).then_some((aft, tip))
     }
 
     /// The motor's extent on the rocket's axis, (aft end, forward end), m:
@@ -308,7 +312,7 @@ impl RocketFlight {
             self.propellant_inertia(),
         ))
         .stream(BodyStream::expel(
-            "exhaust",
+            EXHAUST,
             PROPELLANT,
             BodyRate::Law(RateLaw::Thrust {
                 thrust_n: thrust,
@@ -353,17 +357,28 @@ impl RocketFlight {
             dry_centre_m: dry_centre,
         }));
         for chute in &self.parachutes {
-            body = body
-                .named_force(
-                    &chute.name,
-                    Force::Drag {
-                        drag_coefficient: chute.drag_area_m2,
-                        reference_area_m2: 1.0,
-                        density: Density::Atmosphere(env.site_atmosphere()),
-                        wind_m_s: env.wind_at(0.0).east_north_up_m_s(),
+            let density = Density::Atmosphere(env.site_atmosphere());
+            // The canopy's drag in the wind at the rocket's height (V.66),
+            // (V.47), as RocketPy's `u_dot_parachute`; a constant wind is
+            // the cheaper `Force::Drag`.
+            let drag = match env.wind() {
+                Wind::Constant(w) => Force::Drag {
+                    drag_coefficient: chute.drag_area_m2,
+                    reference_area_m2: 1.0,
+                    density,
+                    wind_m_s: w.east_north_up_m_s(),
+                },
+                wind => Force::drag_in_wind(
+                    chute.drag_area_m2,
+                    1.0,
+                    density,
+                    SiteWind {
+                        wind: wind.clone(),
+                        elevation_m: env.elevation_m(),
                     },
-                )
-                .force_off(&chute.name);
+                ),
+            };
+            body = body.named_force(&chute.name, drag).force_off(&chute.name);
         }
         let centre = dry_centre;
         let watch = |name: &str, stop, f: Arc<dyn Fn(&BodyKinematics<'_>) -> f64 + Send + Sync>| {

@@ -42,7 +42,7 @@ mod build;
 mod report;
 mod summary;
 
-pub use build::{Flight, AERODYNAMICS, APOGEE, LANDING, MAX_SPEED, PROPELLANT};
+pub use build::{Flight, AERODYNAMICS, APOGEE, EXHAUST, LANDING, MAX_SPEED, PROPELLANT};
 pub use report::{euler_angles_deg, FLIGHT_QUANTITIES};
 pub use summary::{Extreme, FlightInstant, FlightSummarizer, FlightSummary, ParachuteRecord};
 

@@ -13,7 +13,9 @@
 //! steps — except the speed, whose maxima are the located `max_speed`
 //! events as well.
 
-use super::build::{dry_centre_position_m, Flight, APOGEE, LANDING, MAX_SPEED, PROPELLANT};
+use super::build::{
+    dry_centre_position_m, Flight, APOGEE, EXHAUST, LANDING, MAX_SPEED, PROPELLANT,
+};
 use super::report::{flight_quantity, FLIGHT_QUANTITIES};
 use crate::integrate::{DynState, SolveError, Solver, State};
 use crate::math::Vec3;
@@ -74,7 +76,9 @@ pub struct FlightSummary {
     pub initial_static_margin_calibres: f64,
     /// Leaving the rail.
     pub rail_exit: Option<FlightInstant>,
-    /// The propellant empty (the end of the thrust curve).
+    /// Burn-out: the propellant empty or the thrust curve's end, whichever
+    /// is first (they are one instant, up to the integration's round-off
+    /// of the propellant's mass).
     pub burnout: Option<FlightInstant>,
     /// The apogee (the centre of dry mass's vertical velocity through 0).
     pub apogee: Option<FlightInstant>,
@@ -253,7 +257,13 @@ impl FlightSummarizer {
             APOGEE => self.summary.apogee = Some(instant),
             LANDING => self.summary.landing = Some(instant),
             MAX_SPEED => {}
-            _ if name == format!("{PROPELLANT} empty") => self.summary.burnout = Some(instant),
+            // Whichever comes first: the propellant runs out, or the
+            // thrust curve ends with a round-off of it left.
+            _ if self.summary.burnout.is_none()
+                && (name == format!("{PROPELLANT} empty") || name == format!("{EXHAUST} end")) =>
+            {
+                self.summary.burnout = Some(instant)
+            }
             _ => {}
         }
         for ((chute, trigger), record) in self.triggers.iter().zip(&mut self.summary.parachutes) {
