@@ -46,12 +46,11 @@
 //! height RocketPy reports), the maxima, margins and landing (theory §9.5).
 
 mod parts;
+mod recovery;
 mod report;
 mod site;
 
-use varmass::flight::{
-    Flight, FlightSummarizer, FlightSummary, Parachute, ParachuteTrigger, RocketBody, RocketFlight,
-};
+use varmass::flight::{Flight, FlightSummarizer, FlightSummary, RocketBody, RocketFlight};
 use varmass::model::rigid::RigidBodySystem;
 use varmass::model::{Augmented, Model};
 
@@ -59,7 +58,7 @@ use crate::error::SolveFailure;
 use crate::kinds::laws;
 use crate::kinds::model::ModelRunner;
 use crate::output::summary::KindReport;
-use crate::scenario::reader::{Node, Result, Table};
+use crate::scenario::reader::{Result, Table};
 use crate::scenario::Context;
 use crate::simulation::{Quantity, RunEnd, RunObserver, RunSettings, Simulation, UserEvents};
 
@@ -85,9 +84,6 @@ pub const KEYS: &[&str] = &[
     "rail",
     "parachutes",
 ];
-
-/// Keys of a parachute.
-const PARACHUTE_KEYS: &[&str] = &["name", "cd_s", "trigger", "lag"];
 
 /// A rocket's flight, ready to run.
 pub struct RocketFlightSimulation {
@@ -146,19 +142,7 @@ pub fn read_flight(table: &Table<'_>, context: &Context<'_>) -> Result<RocketFli
         axis,
     )?;
     let mut flight = RocketFlight::new(rocket, motor, environment, rail);
-    if let Some(node) = table.get("parachutes") {
-        let mut names: Vec<String> = Vec::new();
-        for item in node.array()? {
-            let chute = read_parachute(&item, context)?;
-            if names.contains(&chute.name) {
-                return Err(item
-                    .error(format!("a second parachute called `{}`", chute.name))
-                    .expected("a name of its own for each parachute"));
-            }
-            names.push(chute.name.clone());
-            flight = flight.parachute(chute);
-        }
-    }
+    flight = recovery::read_parachutes(table, context, flight)?;
     if let Some(node) = table.get("earth_rotation") {
         flight = flight.earth_rotation(node.boolean()?);
     }
@@ -166,30 +150,6 @@ pub fn read_flight(table: &Table<'_>, context: &Context<'_>) -> Result<RocketFli
         flight = flight.aerodynamics(node.boolean()?);
     }
     Ok(flight)
-}
-
-/// A parachute: `name`, `cd_s`, `trigger` ("apogee" or a height), `lag`.
-fn read_parachute(node: &Node<'_>, context: &Context<'_>) -> Result<Parachute> {
-    let t = node.table(PARACHUTE_KEYS)?;
-    let trigger_node = t.required("trigger", "\"apogee\" or a height on descent, m")?;
-    let trigger = match trigger_node.value {
-        toml::de::DeValue::String(_) => {
-            trigger_node.choice(&["apogee"])?;
-            ParachuteTrigger::Apogee
-        }
-        _ => ParachuteTrigger::HeightOnDescent {
-            height_m: context.constant(&trigger_node)?,
-        },
-    };
-    Ok(Parachute {
-        name: t.required("name", "\"drogue\"")?.label()?.to_string(),
-        drag_area_m2: laws::positive_constant(&t.required("cd_s", "1.0  # m^2")?, context)?,
-        trigger,
-        lag_s: match t.get("lag") {
-            Some(n) => laws::non_negative_constant(&n, context)?,
-            None => 0.0,
-        },
-    })
 }
 
 /// The library's [`RocketFlight`] of the scenario file at `path`: its

@@ -269,3 +269,61 @@ fn a_motor_longer_than_the_rocket_is_refused() {
         ],
     );
 }
+
+#[test]
+fn parachutes_open_after_any_event_or_at_a_formulas_zero() {
+    let text = calisto_text(|t| {
+        t.replace(
+            "trigger = \"apogee\"",
+            "trigger = { after = \"apogee\", delay = 2.0 }",
+        )
+        .replace(
+            "trigger = 800.0 ",
+            "trigger = { when = \"height - 800\", direction = \"falling\" } ",
+        )
+    });
+    let formula = crate::common::run_json_text("rocket-flight-triggers", &text);
+    let height = crate::common::run_json_text("rocket-flight-height", &calisto_text(|t| t));
+    let apogee = number(&formula, "/flight/apogee/t_s");
+    let drogue = number(&formula, "/flight/parachutes/0/trigger_s");
+    assert!((drogue - apogee - 2.0).abs() < 1e-9, "{drogue} {apogee}");
+    // The formula `height - 800` falling is the height trigger at 800 m:
+    // the same height at the main's opening (the flight before differs by
+    // the drogue's later opening).
+    let open = |s: &Value| number(s, "/flight/parachutes/1/open/height_m");
+    assert!((open(&formula) - open(&height)).abs() < 1e-6);
+}
+
+#[test]
+fn parachute_triggers_are_refused_at_their_place() {
+    let cases = [
+        (
+            "{ after = \"apogeee\" }",
+            "\"apogeee\"",
+            &["no event `apogeee`", "apogee", "rail_exit"][..],
+        ),
+        ("{ when = \"hieght - 800\" }", "hieght", &["hieght"][..]),
+        (
+            "{ after = \"apogee\", when = \"height\" }",
+            "\"height\"",
+            &["both `after` and `when`"][..],
+        ),
+        (
+            "{ delay = 2 }",
+            "{ delay = 2 }",
+            &["without `after` or `when`"][..],
+        ),
+    ];
+    for (k, (trigger, at, needles)) in cases.iter().enumerate() {
+        let text =
+            calisto_text(|t| t.replace("trigger = \"apogee\"", &format!("trigger = {trigger}")));
+        let (line, column) = place(&text, at);
+        refused_at(
+            &format!("rocket-flight-trigger-{k}"),
+            &text,
+            line,
+            column,
+            needles,
+        );
+    }
+}

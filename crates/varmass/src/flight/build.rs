@@ -411,15 +411,42 @@ impl RocketFlight {
             },
         )];
         for chute in &self.parachutes {
-            let followed = match chute.trigger {
+            let name = format!("{} trigger", chute.name);
+            let followed = match &chute.trigger {
                 ParachuteTrigger::Apogee => APOGEE.to_string(),
                 ParachuteTrigger::HeightOnDescent { height_m } => {
-                    let name = format!("{} trigger", chute.name);
+                    let height_m = *height_m;
                     body = body.watch(watch(
                         &name,
                         false,
                         Arc::new(move |k| (k.position_m + k.rotation * centre).z - height_m),
                     ));
+                    name
+                }
+                ParachuteTrigger::After { event, delay_s } => {
+                    events.push(
+                        ScenarioEvent::new(
+                            &name,
+                            EventTrigger::After {
+                                event: event.clone(),
+                                delay_s: *delay_s,
+                            },
+                        )
+                        .limit(1),
+                    );
+                    name
+                }
+                ParachuteTrigger::When { function, crossing } => {
+                    events.push(
+                        ScenarioEvent::new(
+                            &name,
+                            EventTrigger::Zero {
+                                function: function.clone(),
+                                crossing: *crossing,
+                            },
+                        )
+                        .limit(1),
+                    );
                     name
                 }
             };

@@ -48,6 +48,8 @@ pub use summary::{Extreme, FlightInstant, FlightSummarizer, FlightSummary, Parac
 
 use crate::aero::Aerodynamics;
 use crate::environment::Environment;
+use crate::integrate::Crossing;
+use crate::model::Function;
 use crate::motor::SolidMotor;
 
 /// The rocket without its motor.
@@ -85,8 +87,9 @@ pub struct LaunchRail {
     pub button_angle_deg: f64,
 }
 
-/// When a parachute is released.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// When a parachute is released (its event `<name> trigger`, except at
+/// apogee, which is the `apogee` event itself); it opens `lag_s` later.
+#[derive(Clone)]
 pub enum ParachuteTrigger {
     /// At apogee.
     Apogee,
@@ -96,10 +99,50 @@ pub enum ParachuteTrigger {
         /// The height, m.
         height_m: f64,
     },
+    /// `delay_s` after the first firing of one of the flight's events
+    /// (`rail_exit`, `propellant empty`, `exhaust end`, `apogee`, another
+    /// parachute's opening or trigger, ...).
+    After {
+        /// The event's name.
+        event: String,
+        /// The delay, s (>= 0).
+        delay_s: f64,
+    },
+    /// At the first zero of a function of the values `[t, state...,
+    /// quantities...]` (the flight model's state and
+    /// [`Model::quantities`](crate::model::Model::quantities), in order)
+    /// crossed in `crossing`'s direction.
+    When {
+        /// The function.
+        function: Function,
+        /// Which crossings count.
+        crossing: Crossing,
+    },
+}
+
+impl std::fmt::Debug for ParachuteTrigger {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Apogee => write!(f, "Apogee"),
+            Self::HeightOnDescent { height_m } => f
+                .debug_struct("HeightOnDescent")
+                .field("height_m", height_m)
+                .finish(),
+            Self::After { event, delay_s } => f
+                .debug_struct("After")
+                .field("event", event)
+                .field("delay_s", delay_s)
+                .finish(),
+            Self::When { crossing, .. } => f
+                .debug_struct("When")
+                .field("crossing", crossing)
+                .finish_non_exhaustive(),
+        }
+    }
 }
 
 /// A parachute: a drag −½ ρ (C_d S) |v| v on the rocket (V.66).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parachute {
     /// Name (its force and events are called after it).
     pub name: String,

@@ -4,12 +4,14 @@
 //! state at its events; the attitude angles' geometry; the warnings of an
 //! unstable rocket and of a parachute that never opens.
 
+use std::sync::Arc;
+
 use varmass::aero::Aerodynamics;
 use varmass::environment::GravityModel;
 use varmass::flight::{
     euler_angles_deg, Flight, FlightSummary, Parachute, ParachuteTrigger, FLIGHT_QUANTITIES,
 };
-use varmass::integrate::{DynState, Options, Solver, State};
+use varmass::integrate::{Crossing, DynState, Options, Solver, State};
 use varmass::model::Model;
 
 use crate::calisto::{
@@ -232,4 +234,76 @@ fn an_unstable_rocket_and_a_parachute_that_never_opens_are_warned_of() {
         .warnings
         .iter()
         .any(|w| w.contains("`late` was never triggered")));
+}
+
+/// Calisto with one parachute `chute` triggered by `trigger`.
+fn calisto_with_chute(trigger: ParachuteTrigger) -> Flight {
+    calisto(GravityModel::Somigliana, calisto_rail())
+        .parachute(Parachute {
+            name: "chute".into(),
+            drag_area_m2: 1.0,
+            trigger,
+            lag_s: 1.0,
+        })
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn parachute_triggers_after_an_event_and_at_a_formulas_zero() {
+    let height = |trigger| {
+        let mut flight = calisto_with_chute(trigger);
+        let summary = fly(&mut flight);
+        let chute = summary.parachutes[0].clone();
+        (summary, chute)
+    };
+    // A delay after the apogee.
+    let (summary, chute) = height(ParachuteTrigger::After {
+        event: "apogee".into(),
+        delay_s: 2.0,
+    });
+    let apogee = summary.apogee.unwrap().t_s;
+    assert!(
+        (chute.trigger_s.unwrap() - apogee - 2.0).abs() < 1e-9,
+        "{chute:?}"
+    );
+    assert!((chute.open.unwrap().t_s - apogee - 3.0).abs() < 1e-9);
+    // A function of the values [t, state, quantities]: the height through
+    // 3000 m on the way down, as the height trigger finds it.
+    let flight = calisto_with_chute(ParachuteTrigger::Apogee);
+    let names: Vec<String> = flight
+        .model
+        .quantities()
+        .into_iter()
+        .map(|s| s.name)
+        .collect();
+    let state = flight.model.state_names().len();
+    let slot = 1 + state + names.iter().position(|n| n == "height").unwrap();
+    let (by_formula, chute_formula) = height(ParachuteTrigger::When {
+        function: Arc::new(move |values: &[f64]| values[slot] - 3000.0),
+        crossing: Crossing::Falling,
+    });
+    let (_, chute_height) = height(ParachuteTrigger::HeightOnDescent { height_m: 3000.0 });
+    let (a, b) = (
+        chute_formula.trigger_s.unwrap(),
+        chute_height.trigger_s.unwrap(),
+    );
+    assert!(a > by_formula.apogee.unwrap().t_s);
+    assert!((a - b).abs() < 1e-9 * b, "{a} against {b}");
+    assert!(
+        (chute_formula.open.unwrap().height_m - chute_height.open.unwrap().height_m).abs() < 1e-6
+    );
+    // An event the flight does not have is refused at build.
+    let unknown = calisto(GravityModel::Somigliana, calisto_rail())
+        .parachute(Parachute {
+            name: "chute".into(),
+            drag_area_m2: 1.0,
+            trigger: ParachuteTrigger::After {
+                event: "no such event".into(),
+                delay_s: 0.0,
+            },
+            lag_s: 1.0,
+        })
+        .build();
+    assert!(unknown.is_err());
 }
