@@ -327,3 +327,127 @@ fn parachute_triggers_are_refused_at_their_place() {
         );
     }
 }
+
+/// Calisto's margin at t = 0 from a `varmass run --json` of `text`.
+fn initial_margin(tag: &str, text: &str) -> f64 {
+    let summary = crate::common::run_json_text(tag, text);
+    number(&summary, "/flight/initial_static_margin_calibres")
+}
+
+#[test]
+fn elliptical_fins_and_airfoils_are_the_librarys() {
+    use varmass::aero::{AirfoilLift, AngleUnit, EllipticalFins, Surface, TrapezoidalFins};
+    let flat = initial_margin("rocket-flight-flat", &calisto_text(|t| t));
+    // An airfoil of slope 2π is the flat plate the fins are without one.
+    let two_pi = calisto_text(|t| {
+        t.replace(
+            "cant_angle = 0.5 ",
+            "airfoil = { lift_slope = 6.283185307179586 }\ncant_angle = 0.5 ",
+        )
+    });
+    assert!((initial_margin("rocket-flight-2pi", &two_pi) - flat).abs() < 1e-12);
+    // A lift table in degrees, and the library's margin with that slope.
+    let dir = crate::common::scratch("rocket-flight-airfoil");
+    std::fs::write(
+        dir.join("lift.csv"),
+        "alpha_deg,cl\n-10,-1.0\n0,0\n10,1.0\n20,1.6\n",
+    )
+    .unwrap();
+    let table = calisto_text(|t| {
+        t.replace(
+            "cant_angle = 0.5 ",
+            &format!(
+                "airfoil = {{ file = \"{}\", unit = \"degrees\" }}\ncant_angle = 0.5 ",
+                dir.join("lift.csv").display()
+            ),
+        )
+    });
+    let with_table = initial_margin("rocket-flight-table", &table);
+    let library = library_calisto();
+    let lift = AirfoilLift::from_table(
+        &[(-10.0, -1.0), (0.0, 0.0), (10.0, 1.0), (20.0, 1.6)],
+        AngleUnit::Degrees,
+    )
+    .unwrap();
+    let margin_with = |surfaces: Vec<Surface>| {
+        let mut aero = varmass::aero::Aerodynamics::builder(0.0635);
+        for s in surfaces {
+            aero = aero.surface(s);
+        }
+        let aero = aero
+            .drag(
+                library
+                    .rocket
+                    .aerodynamics
+                    .drag_curve(varmass::aero::Propulsion::PowerOn)
+                    .clone(),
+                library
+                    .rocket
+                    .aerodynamics
+                    .drag_curve(varmass::aero::Propulsion::PowerOff)
+                    .clone(),
+            )
+            .build()
+            .unwrap();
+        let mut flight = library.clone();
+        flight.rocket.aerodynamics = aero;
+        flight.build().unwrap()
+    };
+    let surfaces = library.rocket.aerodynamics.surfaces().to_vec();
+    let with_lift: Vec<Surface> = surfaces
+        .iter()
+        .map(|s| match s {
+            Surface::TrapezoidalFins(f) => Surface::TrapezoidalFins(TrapezoidalFins {
+                airfoil: Some(lift),
+                ..*f
+            }),
+            other => *other,
+        })
+        .collect();
+    let expected = start_margin(margin_with(with_lift));
+    assert!(
+        relative(with_table, expected) < 1e-12,
+        "{with_table} against {expected}"
+    );
+    assert!((with_table - flat).abs() > 1e-3);
+    // Elliptical fins of the same root chord and span.
+    let elliptical = calisto_text(|t| {
+        t.replace("type = \"fins\"", "type = \"elliptical_fins\"")
+            .replace("tip_chord = 0.060                          # m\n", "")
+    });
+    let with_ellipses = initial_margin("rocket-flight-elliptical", &elliptical);
+    let ellipses: Vec<Surface> = surfaces
+        .iter()
+        .map(|s| match s {
+            Surface::TrapezoidalFins(f) => Surface::EllipticalFins(EllipticalFins {
+                count: f.count,
+                root_chord_m: f.root_chord_m,
+                span_m: f.span_m,
+                cant_angle_rad: f.cant_angle_rad,
+                body_radius_m: f.body_radius_m,
+                position_m: f.position_m,
+                airfoil: None,
+            }),
+            other => *other,
+        })
+        .collect();
+    let expected = start_margin(margin_with(ellipses));
+    assert!(
+        relative(with_ellipses, expected) < 1e-12,
+        "{with_ellipses} against {expected}"
+    );
+}
+
+/// The static margin at the start of a built flight.
+fn start_margin(mut built: varmass::flight::Flight) -> f64 {
+    use varmass::model::Model;
+    let specs = built.model.quantities();
+    let (t, y) = built.model.start();
+    let mut values = vec![0.0; specs.len()];
+    built.model.evaluate_quantities(t, &y, &mut values);
+    let k = specs
+        .iter()
+        .position(|s| s.name == "static_margin")
+        .unwrap();
+    values[k]
+}

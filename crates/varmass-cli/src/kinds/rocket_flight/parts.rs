@@ -7,7 +7,10 @@
 
 use std::path::PathBuf;
 
-use varmass::aero::{Aerodynamics, DragCurve, NoseCone, NoseShape, Sweep, Tail, TrapezoidalFins};
+use varmass::aero::{
+    Aerodynamics, AirfoilLift, AngleUnit, DragCurve, EllipticalFins, NoseCone, NoseShape, Sweep,
+    Tail, TrapezoidalFins,
+};
 use varmass::model::Dimension;
 use varmass::motor::{BatesGrains, DryParts, Nozzle, SolidMotor, ThrustCurve};
 
@@ -59,6 +62,19 @@ const SURFACES: &[(&str, &[&str])] = &[
             "sweep_angle",
             "cant_angle",
             "radius",
+            "airfoil",
+            "position",
+        ],
+    ),
+    (
+        "elliptical_fins",
+        &[
+            "count",
+            "root_chord",
+            "span",
+            "cant_angle",
+            "radius",
+            "airfoil",
             "position",
         ],
     ),
@@ -281,17 +297,28 @@ fn read_burn_time(
 /// A drag curve: a CSV of `mach, cd` lines (RocketPy's drag files), every
 /// problem at its line and column of that file.
 pub fn read_drag_curve(node: &Node<'_>) -> Result<DragCurve> {
-    let path = file_path(
+    let (source, points) = read_pairs(
         node,
         "drag curve",
         "a CSV file of Mach number, drag coefficient",
+        "mach, cd",
     )?;
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        node.error(format!(
-            "cannot read the drag curve `{}`: {e}",
-            path.display()
-        ))
-    })?;
+    let end = source.text.len()..source.text.len();
+    DragCurve::table(points).map_err(|e| source.error(end, format!("not a drag curve: {e}")))
+}
+
+/// The (x, y) lines of the two-column CSV file named at `node` (a header
+/// line first is skipped; `#` starts a comment line), with the file's
+/// source for errors at a line of it.
+fn read_pairs(
+    node: &Node<'_>,
+    what: &str,
+    expected: &str,
+    line_form: &str,
+) -> Result<(Source, Vec<(f64, f64)>)> {
+    let path = file_path(node, what, expected)?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| node.error(format!("cannot read the {what} `{}`: {e}", path.display())))?;
     let source = Source::new(&path, text);
     let text = source.text.as_str();
     let mut points = Vec::new();
@@ -316,13 +343,64 @@ pub fn read_drag_curve(node: &Node<'_>) -> Result<DragCurve> {
             _ if points.is_empty() && !line.chars().any(|c| c.is_ascii_digit()) => {}
             _ => {
                 return Err(source
-                    .error(span, "not a line `mach, cd` of two numbers".into())
-                    .expected("lines of Mach number, drag coefficient"))
+                    .error(span, format!("not a line `{line_form}` of two numbers"))
+                    .expected(format!("lines of {line_form}")))
             }
         }
     }
-    let end = text.len()..text.len();
-    DragCurve::table(points).map_err(|e| source.error(end, format!("not a drag curve: {e}")))
+    Ok((source, points))
+}
+
+/// A fin set's `airfoil`: `{ file = "lift.csv", unit = "degrees" }`, a
+/// CSV of angle of attack and section lift coefficient whose slope at 0
+/// RocketPy takes (V.53), or `{ lift_slope = 6.0 }` per radian. Without
+/// it the fins are flat plates (2π).
+fn read_airfoil(s: &Table<'_>, context: &Context<'_>) -> Result<Option<AirfoilLift>> {
+    let Some(node) = s.get("airfoil") else {
+        return Ok(None);
+    };
+    let t = node.table(&["file", "unit", "lift_slope"])?;
+    let lift = match (t.get("file"), t.get("lift_slope")) {
+        (Some(file), None) => {
+            let unit = match t.get("unit") {
+                None => AngleUnit::Radians,
+                Some(u) => match u.choice(&["radians", "degrees"])? {
+                    "degrees" => AngleUnit::Degrees,
+                    _ => AngleUnit::Radians,
+                },
+            };
+            let (source, points) = read_pairs(
+                &file,
+                "airfoil lift table",
+                "a CSV file of angle of attack, lift coefficient",
+                "angle, cl",
+            )?;
+            let end = source.text.len()..source.text.len();
+            AirfoilLift::from_table(&points, unit)
+                .map_err(|e| source.error(end, format!("not an airfoil lift table: {e}")))?
+        }
+        (None, Some(slope)) => AirfoilLift::from_slope(laws::positive_constant(&slope, context)?)
+            .map_err(|e| slope.error(format!("not a lift slope: {e}")))?,
+        _ => {
+            return Err(node
+                .error("an airfoil needs one of `file` and `lift_slope`")
+                .expected("{ file = \"lift.csv\", unit = \"degrees\" } or { lift_slope = 6.0 }"))
+        }
+    };
+    Ok(Some(lift))
+}
+
+/// A fin set's `count` and the body radius at the fins (RocketPy's fin
+/// `radius`, default the reference radius): their interference factor and
+/// roll coefficients, (V.53)–(V.55).
+fn fin_count_and_radius(s: &Table<'_>, context: &Context<'_>, radius_m: f64) -> Result<(u32, f64)> {
+    let count = s.required("count", "4")?;
+    let n = u32::try_from(count.count()?).map_err(|_| count.error("too many fins"))?;
+    let radius = match s.get("radius") {
+        Some(r) => laws::positive_constant(&r, context)?,
+        None => radius_m,
+    };
+    Ok((n, radius))
 }
 
 /// `power_on_drag` or `power_off_drag`: a CSV file of `mach, cd` lines
@@ -368,7 +446,7 @@ pub fn read_aerodynamics(
                 })
             }
             "fins" => {
-                let count = s.required("count", "4")?;
+                let (count, body_radius_m) = fin_count_and_radius(&s, context, radius_m)?;
                 let sweep = match (s.get("sweep_length"), s.get("sweep_angle")) {
                     (Some(l), None) => Sweep::Length(context.constant(&l)?),
                     (None, Some(a)) => Sweep::Angle(context.constant(&a)?.to_radians()),
@@ -380,8 +458,7 @@ pub fn read_aerodynamics(
                     (None, None) => Sweep::SquareTrailingEdge,
                 };
                 builder.surface(TrapezoidalFins {
-                    count: u32::try_from(count.count()?)
-                        .map_err(|_| count.error("too many fins"))?,
+                    count,
                     root_chord_m: positive(&s, "root_chord", "0.120  # m", context)?,
                     tip_chord_m: laws::non_negative_constant(
                         &s.required("tip_chord", "0.060  # m")?,
@@ -390,15 +467,21 @@ pub fn read_aerodynamics(
                     span_m: positive(&s, "span", "0.110  # m", context)?,
                     sweep,
                     cant_angle_rad: optional(&s, "cant_angle", 0.0, context)?.to_radians(),
-                    // The body's radius at the fins (RocketPy's fin
-                    // `radius`): their interference factor and roll
-                    // coefficients, (V.53)–(V.55).
-                    body_radius_m: match s.get("radius") {
-                        Some(r) => laws::positive_constant(&r, context)?,
-                        None => radius_m,
-                    },
+                    body_radius_m,
                     position_m: position,
-                    airfoil: None,
+                    airfoil: read_airfoil(&s, context)?,
+                })
+            }
+            "elliptical_fins" => {
+                let (count, body_radius_m) = fin_count_and_radius(&s, context, radius_m)?;
+                builder.surface(EllipticalFins {
+                    count,
+                    root_chord_m: positive(&s, "root_chord", "0.120  # m", context)?,
+                    span_m: positive(&s, "span", "0.110  # m", context)?,
+                    cant_angle_rad: optional(&s, "cant_angle", 0.0, context)?.to_radians(),
+                    body_radius_m,
+                    position_m: position,
+                    airfoil: read_airfoil(&s, context)?,
                 })
             }
             _ => builder.surface(Tail {
