@@ -451,3 +451,56 @@ fn start_margin(mut built: varmass::flight::Flight) -> f64 {
         .unwrap();
     values[k]
 }
+
+/// A RocketPy 1.13 result of bench/results/rocketpy/.
+fn rocketpy(variant: &str) -> Value {
+    let path = repository().join(format!(
+        "bench/results/rocketpy/{variant}_rocketpy_1.13.0.json"
+    ));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn canopy_added_mass_moves_ndrts_landing_as_it_moves_rocketpys() {
+    let text = std::fs::read_to_string(example("ndrt-2020"))
+        .unwrap()
+        .replace(
+            "\"../data",
+            &format!("\"{}", repository().join("data").display()),
+        );
+    let with = text.replace("lag = 1.0 ", "added_mass = true\nlag = 1.0 ");
+    assert_eq!(with.matches("added_mass = true").count(), 2);
+    let plain = crate::common::run_json_text("ndrt-plain", &text);
+    let added = crate::common::run_json_text("ndrt-added", &with);
+    let landing = |s: &Value| {
+        (
+            number(s, "/flight/landing/t_s"),
+            number(s, "/flight/landing/east_m"),
+            number(s, "/flight/landing/north_m"),
+        )
+    };
+    let (v0, v1) = (landing(&plain), landing(&added));
+    // RocketPy with varmass's lever arms and jet damping, without and with
+    // its canopies' added mass.
+    let figures = |variant: &str| {
+        let f = &rocketpy(variant)["flight_figures"];
+        (
+            number(f, "/t_final_s"),
+            number(f, "/x_impact_m"),
+            number(f, "/y_impact_m"),
+        )
+    };
+    let r0 = figures("ndrt_2020_no_added_mass_full_jet_damping_cdm_to_cm");
+    let r1 = figures("ndrt_2020_full_jet_damping_cdm_to_cm");
+    let (dt, dr) = (v1.0 - v0.0, r1.0 - r0.0);
+    println!(
+        "added mass: landing {dt:+.3} s, ({:+.2}, {:+.2}) m; RocketPy {dr:+.3} s, ({:+.2}, {:+.2}) m",
+        v1.1 - v0.1,
+        v1.2 - v0.2,
+        r1.1 - r0.1,
+        r1.2 - r0.2
+    );
+    assert!(dt < -0.3 && relative(dt, dr) < 0.1, "{dt} against {dr}");
+    let shift = ((v1.1 - v0.1) - (r1.1 - r0.1)).hypot((v1.2 - v0.2) - (r1.2 - r0.2));
+    assert!(shift < 0.5, "{shift} m");
+}

@@ -188,12 +188,14 @@ pub fn with_parachutes(flight: RocketFlight) -> RocketFlight {
             drag_area_m2: 1.0,
             trigger: ParachuteTrigger::Apogee,
             lag_s: 1.5,
+            added_mass: None,
         })
         .parachute(Parachute {
             name: "main".into(),
             drag_area_m2: 10.0,
             trigger: ParachuteTrigger::HeightOnDescent { height_m: 800.0 },
             lag_s: 1.5,
+            added_mass: None,
         })
 }
 

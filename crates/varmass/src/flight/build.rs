@@ -271,6 +271,30 @@ impl RocketFlight {
         })
     }
 
+    /// A canopy's force with the air it carries (V.75): its drag D in the
+    /// wind at the centre of mass's height, less m_a/(m + m_a) of D and of
+    /// the weight, so that with the body's gravity force the centre of
+    /// mass accelerates as (D − m g ẑ)/(m + m_a) — RocketPy's
+    /// `u_dot_parachute` (its Coriolis acceleration, a separate force here,
+    /// is not scaled either).
+    fn canopy_with_added_mass(
+        &self,
+        env: &Arc<crate::environment::Environment>,
+        drag_area_m2: f64,
+        added: super::CanopyAddedMass,
+    ) -> Force {
+        let env = env.clone();
+        Force::Custom(Arc::new(move |k: &Kinematics| {
+            let height = k.position_m.z;
+            let density = env.air_state(height).density_kg_m3;
+            let air = k.velocity_m_s - env.wind_at(height).east_north_up_m_s();
+            let drag = air * (-0.5 * density * drag_area_m2 * air.norm());
+            let weight = Vec3::new(0.0, 0.0, -k.mass_kg * env.gravity_m_s2(height));
+            let share = added.mass_kg(density) / (k.mass_kg + added.mass_kg(density));
+            drag - (drag + weight) * share
+        }))
+    }
+
     /// Builds the rigid body and its events (module docs).
     pub fn build(&self) -> Result<Flight, ModelError> {
         self.check_motor_fits()?;
@@ -361,14 +385,15 @@ impl RocketFlight {
             // The canopy's drag in the wind at the rocket's height (V.66),
             // (V.47), as RocketPy's `u_dot_parachute`; a constant wind is
             // the cheaper `Force::Drag`.
-            let drag = match env.wind() {
-                Wind::Constant(w) => Force::Drag {
+            let drag = match (env.wind(), chute.added_mass) {
+                (_, Some(added)) => self.canopy_with_added_mass(&env, chute.drag_area_m2, added),
+                (Wind::Constant(w), None) => Force::Drag {
                     drag_coefficient: chute.drag_area_m2,
                     reference_area_m2: 1.0,
                     density,
                     wind_m_s: w.east_north_up_m_s(),
                 },
-                wind => Force::drag_in_wind(
+                (wind, None) => Force::drag_in_wind(
                     chute.drag_area_m2,
                     1.0,
                     density,

@@ -152,6 +152,54 @@ pub struct Parachute {
     pub trigger: ParachuteTrigger,
     /// Time from the trigger to the open canopy, s.
     pub lag_s: f64,
+    /// The air the open canopy carries along (RocketPy's), if modelled.
+    pub added_mass: Option<CanopyAddedMass>,
+}
+
+/// The air an open canopy drags along with it, as RocketPy models it
+/// (V.75): m_a = k_a ρ (2/3) π R² h with
+/// k_a = 1.068 (1 − 1.465 P − 0.25975 P² + 1.2626 P³), so that under the
+/// canopy (m + m_a) a = D − m g ẑ, with the Coriolis acceleration added
+/// unscaled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CanopyAddedMass {
+    /// Canopy radius R, m (RocketPy's default: √(C_d S / (1.4 π))).
+    pub radius_m: f64,
+    /// Canopy height h, m (RocketPy's default: the radius).
+    pub height_m: f64,
+    /// Geometric porosity P (open area over canopy area; RocketPy's
+    /// default 0.0432, which makes k_a ≈ 1).
+    pub porosity: f64,
+}
+
+impl CanopyAddedMass {
+    /// RocketPy's defaults for a canopy of drag area `drag_area_m2`:
+    /// R = √(C_d S / (1.4 π)), h = R, P = 0.0432.
+    pub fn rocketpy_default(drag_area_m2: f64) -> Self {
+        let radius_m = (drag_area_m2 / (1.4 * std::f64::consts::PI)).sqrt();
+        Self {
+            radius_m,
+            height_m: radius_m,
+            porosity: 0.0432,
+        }
+    }
+
+    /// k_a of the porosity (V.75).
+    pub fn coefficient(&self) -> f64 {
+        let p = self.porosity;
+        1.068 * (1.0 - 1.465 * p - 0.25975 * p * p + 1.2626 * p * p * p)
+    }
+
+    /// m_a in air of density `density_kg_m3`, kg (V.75).
+    pub fn mass_kg(&self, density_kg_m3: f64) -> f64 {
+        self.coefficient()
+            * density_kg_m3
+            * (2.0 / 3.0)
+            * std::f64::consts::PI
+            * self.radius_m
+            * self.radius_m
+            * self.height_m
+    }
 }
 
 /// Everything a flight is built from; [`RocketFlight::build`] makes the

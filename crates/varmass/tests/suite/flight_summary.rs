@@ -220,6 +220,7 @@ fn an_unstable_rocket_and_a_parachute_that_never_opens_are_warned_of() {
         // Above any height it reaches: never triggered on the way down.
         trigger: ParachuteTrigger::HeightOnDescent { height_m: 10_000.0 },
         lag_s: 1.0,
+        added_mass: None,
     });
     let mut flight = unstable.build().unwrap();
     let summary = fly(&mut flight);
@@ -244,6 +245,7 @@ fn calisto_with_chute(trigger: ParachuteTrigger) -> Flight {
             drag_area_m2: 1.0,
             trigger,
             lag_s: 1.0,
+            added_mass: None,
         })
         .build()
         .unwrap()
@@ -303,7 +305,44 @@ fn parachute_triggers_after_an_event_and_at_a_formulas_zero() {
                 delay_s: 0.0,
             },
             lag_s: 1.0,
+            added_mass: None,
         })
         .build();
     assert!(unknown.is_err());
+}
+
+#[test]
+fn a_canopys_added_mass_slows_its_opening_but_not_its_terminal_speed() {
+    use varmass::flight::CanopyAddedMass;
+    let with = |added: bool| {
+        let mut flight = calisto_with_parachutes();
+        for chute in &mut flight.parachutes {
+            chute.added_mass = added.then(|| CanopyAddedMass::rocketpy_default(chute.drag_area_m2));
+        }
+        let mut built = flight.build().unwrap();
+        fly(&mut built)
+    };
+    let (plain, added) = (with(false), with(true));
+    // RocketPy's default canopy: R = √(C_d S / 1.4π), h = R, k_a(0.0432).
+    let main = CanopyAddedMass::rocketpy_default(10.0);
+    assert!((main.radius_m - (10.0 / (1.4 * std::f64::consts::PI)).sqrt()).abs() < 1e-15);
+    assert!(
+        (main.coefficient() - 1.0).abs() < 2e-3,
+        "{}",
+        main.coefficient()
+    );
+    // The same terminal speed at the ground (m_a changes the inertia, not
+    // the balance of drag and weight), to the relaxation's lag.
+    let (v0, v1) = (
+        plain.landing.unwrap().vertical_speed_m_s,
+        added.landing.unwrap().vertical_speed_m_s,
+    );
+    assert!(relative(v1, v0) < 1e-4, "{v1} against {v0}");
+    // The canopy decelerates the rocket more slowly: it reaches the ground
+    // sooner.
+    let (t0, t1) = (plain.landing.unwrap().t_s, added.landing.unwrap().t_s);
+    println!("landing {t0} s without, {t1} s with the added mass; {v0} and {v1} m/s");
+    assert!(t1 < t0 - 1e-3, "{t1} against {t0}");
+    // Up to the first canopy the flights are one.
+    assert_eq!(plain.apogee, added.apogee);
 }

@@ -9,7 +9,7 @@
 //! apogee, the flight is built once to learn its names, and then the
 //! formulas are compiled and the events checked at their place in the file.
 
-use varmass::flight::{Parachute, ParachuteTrigger, RocketFlight};
+use varmass::flight::{CanopyAddedMass, Parachute, ParachuteTrigger, RocketFlight};
 use varmass::integrate::{Crossing, OdeSystem};
 use varmass::model::{Function, Model, ScalarFunction};
 
@@ -19,7 +19,46 @@ use crate::scenario::reader::{Node, Result, Table};
 use crate::scenario::{compile_formula, Context};
 
 /// Keys of a parachute.
-const PARACHUTE_KEYS: &[&str] = &["name", "cd_s", "trigger", "lag"];
+const PARACHUTE_KEYS: &[&str] = &["name", "cd_s", "trigger", "lag", "added_mass"];
+
+/// `added_mass`: `true` (RocketPy's canopy: R = √(C_d S / (1.4 π)), h = R,
+/// porosity 0.0432), `false`, or `{ radius, height, porosity }` with those
+/// defaults (V.75).
+fn read_added_mass(
+    node: &Node<'_>,
+    context: &Context<'_>,
+    drag_area_m2: f64,
+) -> Result<Option<CanopyAddedMass>> {
+    let default = CanopyAddedMass::rocketpy_default(drag_area_m2);
+    if let toml::de::DeValue::Boolean(on) = node.value {
+        return Ok(on.then_some(default));
+    }
+    let t = node.table(&["radius", "height", "porosity"])?;
+    let radius_m = match t.get("radius") {
+        Some(n) => laws::positive_constant(&n, context)?,
+        None => default.radius_m,
+    };
+    let porosity = match t.get("porosity") {
+        Some(n) => {
+            let p = laws::non_negative_constant(&n, context)?;
+            if p >= 1.0 {
+                return Err(n
+                    .error(format!("a porosity of {p}"))
+                    .expected("the open fraction of the canopy, from 0 to below 1"));
+            }
+            p
+        }
+        None => default.porosity,
+    };
+    Ok(Some(CanopyAddedMass {
+        radius_m,
+        height_m: match t.get("height") {
+            Some(n) => laws::positive_constant(&n, context)?,
+            None => radius_m,
+        },
+        porosity,
+    }))
+}
 
 /// Keys of a table trigger.
 const TRIGGER_KEYS: &[&str] = &["after", "delay", "when", "direction"];
@@ -66,13 +105,18 @@ fn read_parachute<'a>(
             height_m: context.constant(&trigger_node)?,
         },
     };
+    let drag_area_m2 = laws::positive_constant(&t.required("cd_s", "1.0  # m^2")?, context)?;
     let chute = Parachute {
         name: t.required("name", "\"drogue\"")?.label()?.to_string(),
-        drag_area_m2: laws::positive_constant(&t.required("cd_s", "1.0  # m^2")?, context)?,
+        drag_area_m2,
         trigger,
         lag_s: match t.get("lag") {
             Some(n) => laws::non_negative_constant(&n, context)?,
             None => 0.0,
+        },
+        added_mass: match t.get("added_mass") {
+            Some(n) => read_added_mass(&n, context, drag_area_m2)?,
+            None => None,
         },
     };
     Ok((chute, deferred))
