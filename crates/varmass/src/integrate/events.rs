@@ -51,7 +51,13 @@ impl<S: State> Solver<S> {
                     }
                 }
                 EventKind::State(crossing) => {
-                    let g1 = sys.event_value(i, t_new, y_new);
+                    // After a step, f(t_new, y_new) is the FSAL stage.
+                    let g1 = if stepped {
+                        let slot = self.options.method.derivative_slot();
+                        sys.event_value_with_derivative(i, t_new, y_new, &run.work.k[slot])
+                    } else {
+                        sys.event_value(i, t_new, y_new)
+                    };
                     run.stats.event_evals += 1;
                     self.g_new[i] = g1;
                     let g0 = self.g_old[i];

@@ -25,6 +25,15 @@ impl Method {
             Method::Rk4 => 4,
         }
     }
+
+    /// The stage that holds f(t + h, y_new) after an accepted step (FSAL).
+    pub(crate) fn derivative_slot(self) -> usize {
+        match self {
+            Method::Dop853 => 12,
+            Method::Dopri5 => 6,
+            Method::Rk4 => 4,
+        }
+    }
 }
 
 /// How the step size is chosen.

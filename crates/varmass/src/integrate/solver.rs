@@ -171,19 +171,18 @@ impl<S: State> Solver<S> {
         // with as many events allocates.
         self.hits.clear();
         self.hits.reserve(n_events);
-        for i in 0..n_events {
-            if let EventKind::State(_) = sys.event_spec(i).kind {
-                self.g_old[i] = sys.event_value(i, t0, &y0);
-                run.stats.event_evals += 1;
-            }
-        }
-
         let mut t = t0;
         let mut y = y0;
         sys.rhs(t, &y, &mut run.work.k[0]);
         run.stats.rhs_evals += 1;
         if !run.work.k[0].is_finite() {
             return Err(SolveError::NonFiniteDerivative { t, y });
+        }
+        for i in 0..n_events {
+            if let EventKind::State(_) = sys.event_spec(i).kind {
+                self.g_old[i] = sys.event_value_with_derivative(i, t0, &y0, &run.work.k[0]);
+                run.stats.event_evals += 1;
+            }
         }
         match run.mode {
             OutputMode::EveryStep => run.observer.sample(t, &y),
@@ -346,11 +345,7 @@ impl<S: State> Solver<S> {
                 }
                 Method::Dopri5 => {}
             }
-            let f_slot = match method {
-                Method::Dop853 => 12,
-                Method::Dopri5 => 6,
-                Method::Rk4 => 4,
-            };
+            let f_slot = method.derivative_slot();
             if !run.work.k[f_slot].is_finite() {
                 return Err(SolveError::NonFiniteDerivative {
                     t: t_new,

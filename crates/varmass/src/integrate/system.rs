@@ -92,6 +92,22 @@ pub trait OdeSystem {
     fn event_value(&mut self, _index: usize, _t: f64, _y: &Self::State) -> f64 {
         0.0
     }
+
+    /// [`event_value`](Self::event_value) at a point where the integrator
+    /// already holds the derivative, `dydt` = f(t, y) (the end of an
+    /// accepted step: the FSAL stage). A system whose event function needs
+    /// f (the rate of a quantity, for an extremum) may use it instead of
+    /// evaluating the right-hand side again; it must return what
+    /// `event_value` returns. By default, `event_value`.
+    fn event_value_with_derivative(
+        &mut self,
+        index: usize,
+        t: f64,
+        y: &Self::State,
+        _dydt: &Self::State,
+    ) -> f64 {
+        self.event_value(index, t, y)
+    }
 }
 
 /// An event that happened during a solve.

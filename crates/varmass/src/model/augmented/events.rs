@@ -115,13 +115,21 @@ impl<M: Model> Augmented<M> {
     /// dQ/dt at (t, y) by a central difference along the solution's
     /// tangent (theory (V.6)).
     fn rate_of(&mut self, j: usize, t: f64, y: &DynState) -> f64 {
+        if !matches!(self.events[j].trigger, Trigger::Extremum { .. }) {
+            return 0.0;
+        }
+        let mut f = *y;
+        self.rhs(t, y, &mut f);
+        self.rate_given(j, t, y, &f)
+    }
+
+    /// [`rate_of`](Self::rate_of) with the derivative f = f(t, y) given.
+    fn rate_given(&mut self, j: usize, t: f64, y: &DynState, f: &DynState) -> f64 {
         let Trigger::Extremum { function, .. } = &self.events[j].trigger else {
             return 0.0;
         };
         let function = function.clone();
         let reads = function.reads_quantities();
-        let mut f = *y;
-        self.rhs(t, y, &mut f);
         let h = PROBE * t.abs().max(1e-3);
         let mut probe = *y;
         for (p, (a, b)) in probe
@@ -323,6 +331,27 @@ impl<M: Model> OdeSystem for Augmented<M> {
             }
             Trigger::Extremum { .. } => self.rate_of(j, t, y),
             Trigger::Time { .. } | Trigger::After { .. } => 1.0,
+        }
+    }
+
+    /// As [`event_value`](Self::event_value), with an extremum's rate
+    /// taken along the given f(t, y) instead of a right-hand side of its
+    /// own (the same f: the same value).
+    #[inline]
+    fn event_value_with_derivative(
+        &mut self,
+        index: usize,
+        t: f64,
+        y: &DynState,
+        dydt: &DynState,
+    ) -> f64 {
+        match self.scenario(index) {
+            Some(j)
+                if !self.spent(j) && matches!(self.events[j].trigger, Trigger::Extremum { .. }) =>
+            {
+                self.rate_given(j, t, y, dydt)
+            }
+            _ => self.event_value(index, t, y),
         }
     }
 }
