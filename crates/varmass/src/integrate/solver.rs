@@ -372,11 +372,20 @@ impl<S: State> Solver<S> {
         }
     }
 
-    /// The nearer of `t_end` and the next time event after `t`.
+    /// The nearest of `t_end`, the next time event after `t` and, with an
+    /// adaptive step, the system's next break point
+    /// ([`OdeSystem::next_break`]).
     fn next_stop<Sys: OdeSystem<State = S>>(&self, sys: &Sys, t: f64, t_end: f64, dir: f64) -> f64 {
         let mut stop = t_end;
         for i in 0..self.g_old.len() {
             if let EventKind::Time { time_s } = sys.event_spec(i).kind {
+                if dir * (time_s - t) > 0.0 && dir * (time_s - stop) < 0.0 {
+                    stop = time_s;
+                }
+            }
+        }
+        if self.options.step_control == StepControl::Adaptive {
+            if let Some(time_s) = sys.next_break(t, dir) {
                 if dir * (time_s - t) > 0.0 && dir * (time_s - stop) < 0.0 {
                     stop = time_s;
                 }

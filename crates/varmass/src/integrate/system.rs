@@ -93,6 +93,19 @@ pub trait OdeSystem {
         0.0
     }
 
+    /// The first break point of the right-hand side strictly after `t` in
+    /// the direction of integration `direction` (+1 forwards, −1
+    /// backwards), if any: a time at which f is continuous but not smooth
+    /// (a node of a linearly interpolated thrust curve). The adaptive
+    /// integrator ends a step on it instead of stepping across it, as on a
+    /// time event but without reporting anything, so that no step straddles
+    /// the kink (where the error estimate fails and steps are rejected).
+    /// A jump of f is not a break point: it needs an event and a restart.
+    /// By default, none.
+    fn next_break(&self, _t: f64, _direction: f64) -> Option<f64> {
+        None
+    }
+
     /// [`event_value`](Self::event_value) at a point where the integrator
     /// already holds the derivative, `dydt` = f(t, y) (the end of an
     /// accepted step: the FSAL stage). A system whose event function needs

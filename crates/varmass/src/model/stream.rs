@@ -120,6 +120,20 @@ impl Table {
         (self.values[i + 1] - self.values[i]) / (ts[i + 1] - ts[i])
     }
 
+    /// The first of `offset_s` + the table's times strictly after `t` in
+    /// `direction` (+1: later, −1: earlier), if any.
+    #[inline]
+    pub(crate) fn next_time_s(&self, offset_s: f64, t: f64, direction: f64) -> Option<f64> {
+        let ts = &self.times_s;
+        if direction >= 0.0 {
+            let i = ts.partition_point(|&x| offset_s + x <= t);
+            ts.get(i).map(|&x| offset_s + x)
+        } else {
+            let i = ts.partition_point(|&x| offset_s + x < t);
+            i.checked_sub(1).map(|i| offset_s + ts[i])
+        }
+    }
+
     /// ∫ from the first time to the last of the interpolant (trapezoids).
     pub fn integral(&self) -> f64 {
         self.times_s
@@ -220,6 +234,22 @@ impl RateLaw {
         Self::Constant {
             rate_kg_s,
             duration_s: f64::INFINITY,
+        }
+    }
+
+    /// The law's next break point ([`crate::integrate::OdeSystem::next_break`])
+    /// strictly after `t` in `direction`, for a stream started at
+    /// `started_s`: a time of the table of a [`RateLaw::Thrust`] or a
+    /// [`RateLaw::RateTable`] (q is linear between them, continuous at the
+    /// inner ones, and its ends are the stream's own). `None` for the
+    /// other laws (a [`RateLaw::MassTable`]'s q jumps at its times).
+    #[inline]
+    pub fn next_break_s(&self, started_s: f64, t: f64, direction: f64) -> Option<f64> {
+        match self {
+            Self::Thrust { thrust_n: table, .. } | Self::RateTable(table) => {
+                table.next_time_s(started_s, t, direction)
+            }
+            _ => None,
         }
     }
 

@@ -45,6 +45,9 @@ impl<M: Model> OdeSystem for Counted<M> {
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
         self.count(|m| m.rhs(t, y, dydt));
     }
+    fn next_break(&self, t: f64, direction: f64) -> Option<f64> {
+        self.inner.next_break(t, direction)
+    }
     fn event_count(&self) -> usize {
         self.inner.event_count()
     }
@@ -53,6 +56,15 @@ impl<M: Model> OdeSystem for Counted<M> {
     }
     fn event_value(&mut self, index: usize, t: f64, y: &DynState) -> f64 {
         self.count(|m| m.event_value(index, t, y))
+    }
+    fn event_value_with_derivative(
+        &mut self,
+        index: usize,
+        t: f64,
+        y: &DynState,
+        dydt: &DynState,
+    ) -> f64 {
+        self.count(|m| m.event_value_with_derivative(index, t, y, dydt))
     }
 }
 

@@ -293,6 +293,12 @@ impl<M: Model> OdeSystem for Augmented<M> {
         }
     }
 
+    /// The model's break points (the integrals are smooth where it is).
+    #[inline]
+    fn next_break(&self, t: f64, direction: f64) -> Option<f64> {
+        self.model.next_break(t, direction)
+    }
+
     /// The model's events and the scenario's. (The stop after a failed
     /// action, index `event_count()`, is never seen by the integrator: an
     /// action fails between phases, and the driver finds the stop pending.)

@@ -12,6 +12,7 @@
 use nalgebra::Unit;
 
 use super::body::{BodyCondition, MassModel, RigidBody, Support};
+use super::stream::BodyRate;
 use super::inertia::{Assembly, MassProperties};
 use super::kinematics::BodyKinematics;
 
@@ -76,6 +77,11 @@ struct Frame {
     position: Vec3,
     velocity: Vec3,
 }
+
+/// An element is empty when its mass falls below −`EMPTY_SLACK` × its
+/// capacity (round-off of the integrated mass), not at the first round-off
+/// below zero.
+const EMPTY_SLACK: f64 = 1e-13;
 
 /// The event of a body leaving its launch rail.
 pub const RAIL_EXIT: &str = "rail_exit";
@@ -510,7 +516,12 @@ impl RigidBodySystem {
         match self.events[index].role {
             Role::ElementEmpty(e) => {
                 if self.any_active(e, StreamKind::Expel) {
-                    y[l_mass(&self.layout, e)]
+                    // Empty once below round-off of its capacity: an element
+                    // that runs dry just as its stream's law ends (a thrust
+                    // curve falling to zero, m ~ (t_end − t)²) touches zero
+                    // there, and the sign of the round-off left in m would
+                    // otherwise pick which event ends the burn.
+                    y[l_mass(&self.layout, e)] + EMPTY_SLACK * self.config.elements[e].capacity_kg
                 } else {
                     1.0
                 }
@@ -555,7 +566,15 @@ impl RigidBodySystem {
                 let m = &mut y[l_mass(&self.layout, e)];
                 *m = m.min(self.config.elements[e].capacity_kg);
             }
-            Role::StreamEnd(k) => self.active[k] = false,
+            Role::StreamEnd(k) => {
+                self.active[k] = false;
+                // Within round-off of empty (see EMPTY_SLACK) counts as empty.
+                let e = self.stream_element[k];
+                let m = &mut y[l_mass(&self.layout, e)];
+                if *m < 0.0 {
+                    *m = 0.0;
+                }
+            }
             Role::RailExit => self.on_rail = false,
             Role::Watch(_) => {}
         }
@@ -607,6 +626,26 @@ impl OdeSystem for RigidBodySystem {
 
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
         self.evaluate(t, y.as_slice(), dydt.as_mut_slice(), AxisLoad::default());
+    }
+
+    /// The nearest break point of the running streams' rate laws
+    /// ([`RateLaw::next_break_s`](crate::model::RateLaw::next_break_s)).
+    fn next_break(&self, t: f64, direction: f64) -> Option<f64> {
+        let mut next: Option<f64> = None;
+        for (k, stream) in self.config.streams.iter().enumerate() {
+            if !self.active[k] {
+                continue;
+            }
+            if let BodyRate::Law(law) = &stream.rate {
+                if let Some(b) = law.next_break_s(self.started_at_s[k], t, direction) {
+                    next = match next {
+                        Some(n) if direction * (b - n) >= 0.0 => Some(n),
+                        _ => Some(b),
+                    };
+                }
+            }
+        }
+        next
     }
 
     fn event_count(&self) -> usize {
