@@ -4,8 +4,7 @@
 
 use super::drag::DragCurve;
 use super::error::{positive, AeroError};
-use super::fins::FinPlanform;
-use super::surface::{Air, BodyMotion, Load, Surface};
+use super::surface::{Air, BodyMotion, Load, Surface, SurfaceConstants};
 use crate::math::Vec3;
 
 /// Whether the motor burns, which picks the drag curve (V.59).
@@ -23,18 +22,11 @@ pub struct Aerodynamics {
     reference_radius_m: f64,
     surfaces: Vec<Surface>,
     /// What each surface's load needs that depends on its geometry alone,
-    /// computed once at build: its centre of pressure and its fins'
-    /// planform.
-    cached: Vec<CachedSurface>,
+    /// computed once at build: its centre of pressure, its CNα(M) reduced
+    /// to its Mach-dependent part, the fins' roll coefficients.
+    cached: Vec<SurfaceConstants>,
     power_on_drag: DragCurve,
     power_off_drag: DragCurve,
-}
-
-/// A surface's centre of pressure and fin planform (`None` for a body).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct CachedSurface {
-    center_of_pressure_m: f64,
-    planform: Option<FinPlanform>,
 }
 
 /// Builds an [`Aerodynamics`]; [`AerodynamicsBuilder::build`] checks it.
@@ -72,10 +64,7 @@ impl AerodynamicsBuilder {
         let cached = self
             .surfaces
             .iter()
-            .map(|surface| CachedSurface {
-                center_of_pressure_m: surface.center_of_pressure_m(),
-                planform: surface.fin_planform(),
-            })
+            .map(|surface| surface.constants(self.reference_radius_m))
             .collect();
         Ok(Aerodynamics {
             reference_radius_m: self.reference_radius_m,
@@ -178,14 +167,8 @@ impl Aerodynamics {
             force_n: self.drag_force_n(&motion.air_velocity_m_s, air, propulsion),
             moment_n_m: Vec3::zeros(),
         };
-        for (surface, cached) in self.surfaces.iter().zip(&self.cached) {
-            total += surface.load_given(
-                cached.center_of_pressure_m,
-                cached.planform.as_ref(),
-                motion,
-                air,
-                self.reference_radius_m,
-            );
+        for surface in &self.cached {
+            total += surface.load(motion, air);
         }
         total
     }

@@ -28,3 +28,18 @@ pub fn prandtl_glauert_beta(mach: f64) -> f64 {
         (mach * mach - 1.0).sqrt()
     }
 }
+
+/// β(M)² of [`prandtl_glauert_beta`] without its square root: 1 − M²,
+/// 1 − 0.8², or M² − 1 on the same three branches (V.50), for the fins'
+/// normal-force slope, which needs β only squared.
+#[inline]
+pub(crate) fn prandtl_glauert_beta_squared(mach: f64) -> f64 {
+    let mach = mach.abs();
+    if mach < SUBSONIC_LIMIT_MACH {
+        1.0 - mach * mach
+    } else if mach < SUPERSONIC_LIMIT_MACH {
+        1.0 - SUBSONIC_LIMIT_MACH * SUBSONIC_LIMIT_MACH
+    } else {
+        mach * mach - 1.0
+    }
+}

@@ -10,6 +10,9 @@ use super::error::{finite, AeroError};
 pub struct DragCurve {
     /// (Mach, C_d) points, Mach strictly increasing; one point is a constant.
     points: Vec<(f64, f64)>,
+    /// (points − 1) / (last Mach − first Mach): the segment of an evenly
+    /// spaced table at a glance (a first guess, checked; 0 for one point).
+    segments_per_mach: f64,
 }
 
 impl DragCurve {
@@ -18,6 +21,7 @@ impl DragCurve {
         finite("drag_coefficient", drag_coefficient)?;
         Ok(Self {
             points: vec![(0.0, drag_coefficient)],
+            segments_per_mach: 0.0,
         })
     }
 
@@ -37,7 +41,16 @@ impl DragCurve {
                 reason: "Mach numbers must be finite and strictly increasing, coefficients finite",
             });
         }
-        Ok(Self { points })
+        let span = points[points.len() - 1].0 - points[0].0;
+        let segments_per_mach = if span > 0.0 {
+            (points.len() - 1) as f64 / span
+        } else {
+            0.0
+        };
+        Ok(Self {
+            points,
+            segments_per_mach,
+        })
     }
 
     /// The table's points.
@@ -46,19 +59,36 @@ impl DragCurve {
     }
 
     /// C_d at Mach `mach`: linear between points, the end values beyond
-    /// them. Allocates nothing (a binary search).
+    /// them. Allocates nothing. The segment is guessed as if the points were
+    /// evenly spaced and checked (moved by up to two points), with a binary
+    /// search when that fails: the segment is the one holding `mach` in any
+    /// case.
+    #[inline]
     pub fn drag_coefficient(&self, mach: f64) -> f64 {
         let points = &self.points;
-        let (first, last) = (points[0], points[points.len() - 1]);
-        if mach <= first.0 {
+        let n = points.len();
+        let (first, last) = (points[0], points[n - 1]);
+        if n == 1 || mach <= first.0 {
             return first.1;
         }
         if mach >= last.0 {
             return last.1;
         }
-        // The first point above `mach`: 1 <= upper <= len - 1 here.
-        let upper = points.partition_point(|&(m, _)| m <= mach);
-        let (low, high) = (points[upper - 1], points[upper]);
+        // The segment [low, low + 1] with points[low].0 <= mach < points[low + 1].0.
+        let guess = ((mach - first.0) * self.segments_per_mach) as usize;
+        let mut low = guess.min(n - 2);
+        for _ in 0..2 {
+            if points[low].0 > mach {
+                low -= 1;
+            } else if points[low + 1].0 <= mach {
+                low += 1;
+            }
+        }
+        if !(points[low].0 <= mach && mach < points[low + 1].0) {
+            // (A NaN Mach number falls through to here, and gives NaN.)
+            low = points.partition_point(|&(m, _)| m <= mach).saturating_sub(1);
+        }
+        let (low, high) = (points[low], points[low + 1]);
         low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)
     }
 }

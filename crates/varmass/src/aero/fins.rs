@@ -12,7 +12,7 @@
 
 use std::f64::consts::PI;
 
-use super::compressibility::prandtl_glauert_beta;
+use super::compressibility::{prandtl_glauert_beta, prandtl_glauert_beta_squared};
 use super::error::{finite, non_negative, positive, AeroError};
 
 /// How the leading edge of a trapezoidal fin is swept.
@@ -238,6 +238,86 @@ impl FinPlanform {
             * roll_rate_rad_s
             / 2.0;
         forcing - damping
+    }
+}
+
+/// A fin set's coefficients reduced, once, to what varies with the Mach
+/// number: the same (V.53), (V.55) as [`FinPlanform`]'s methods, in fewer
+/// operations. With F_D = k β (k = 2π AR/(clα₀ cos Γc)), Diederich's
+/// CNα₁ = clα F_D (A_f/A) cos Γc / (2 + F_D √(1 + (2/F_D)²)) is
+/// 2π AR (A_f/A) / (2 + √(k² β² + 4)): one square root and no cosine per
+/// call. The set's slope is (1 + 1/τ) f(n) CNα₁ at A = A_ref, and the roll
+/// moment (V.57) is CNα₁,own ½ρ|s| (F |s| − D ω_z) at the fin set's own
+/// A = π r², with F = A d K_f n (Y_ma + r) δ/(2r) and D = K_d n cos δ G.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FinConstants {
+    /// 2π AR A_f / (π r²), r the fins' own body radius.
+    own_numerator: f64,
+    /// k².
+    diederich_squared: f64,
+    /// (1 + 1/τ) f(n) r² / r_ref²: the set's CNα at A_ref per CNα₁,own.
+    set_factor: f64,
+    /// F, m³ per radian of CNα₁ (the forcing per ½ρ|s|², CNα₁,own).
+    roll_forcing_m3: f64,
+    /// D, m⁴ (the damping per ½ρ|s| ω_z, CNα₁,own).
+    roll_damping_m4: f64,
+}
+
+impl FinConstants {
+    /// CNα₁ at Mach `mach`, referred to the fins' own body radius.
+    #[inline]
+    fn own_single_fin_slope(&self, mach: f64) -> f64 {
+        let beta_squared = prandtl_glauert_beta_squared(mach);
+        self.own_numerator / (2.0 + (self.diederich_squared * beta_squared + 4.0).sqrt())
+    }
+
+    /// The set's CNα(M) at A_ref and the roll moment about the axis, N m,
+    /// for a local stream of speed `speed_m_s` (Mach `mach`), density
+    /// `density_kg_m3` and roll rate `roll_rate_rad_s`.
+    #[inline]
+    pub(crate) fn slope_and_roll_moment(
+        &self,
+        mach: f64,
+        speed_m_s: f64,
+        density_kg_m3: f64,
+        roll_rate_rad_s: f64,
+    ) -> (f64, f64) {
+        let own = self.own_single_fin_slope(mach);
+        let roll = own
+            * 0.5
+            * density_kg_m3
+            * speed_m_s
+            * (self.roll_forcing_m3 * speed_m_s - self.roll_damping_m4 * roll_rate_rad_s);
+        (self.set_factor * own, roll)
+    }
+}
+
+impl FinPlanform {
+    /// The planform's [`FinConstants`] for the reference radius
+    /// `reference_radius_m`.
+    pub(crate) fn constants(&self, reference_radius_m: f64) -> FinConstants {
+        let r = self.body_radius_m;
+        let (area, diameter) = (PI * r * r, 2.0 * r);
+        let count = f64::from(self.count);
+        let k = 2.0 * PI * self.aspect_ratio
+            / (self.section_lift_slope_per_rad * self.mid_chord_sweep_rad.cos());
+        FinConstants {
+            own_numerator: 2.0 * PI * self.aspect_ratio * self.area_m2 / area,
+            diederich_squared: k * k,
+            set_factor: self.lift_interference * fin_count_factor(self.count) * (r * r)
+                / (reference_radius_m * reference_radius_m),
+            roll_forcing_m3: area
+                * diameter
+                * self.roll_forcing_interference
+                * count
+                * (self.mean_chord_span_m + r)
+                * self.cant_angle_rad
+                / (2.0 * r),
+            roll_damping_m4: self.roll_damping_interference
+                * count
+                * self.cant_angle_rad.cos()
+                * self.roll_constant_m4,
+        }
     }
 }
 

@@ -7,7 +7,7 @@
 
 use super::body::{NoseCone, Tail};
 use super::error::AeroError;
-use super::fins::{EllipticalFins, FinPlanform, TrapezoidalFins};
+use super::fins::{EllipticalFins, FinConstants, FinPlanform, TrapezoidalFins};
 use crate::math::Vec3;
 
 /// The air at the body.
@@ -166,61 +166,85 @@ impl Surface {
     /// As in RocketPy the coefficient is linear in α_t up to π (no sin α_t,
     /// no stall) and the body tube itself carries no lift.
     pub fn load(&self, motion: &BodyMotion, air: &Air, reference_radius_m: f64) -> Load {
-        self.load_given(
-            self.center_of_pressure_m(),
-            self.fin_planform().as_ref(),
-            motion,
-            air,
-            reference_radius_m,
-        )
+        self.constants(reference_radius_m).load(motion, air)
     }
 
-    /// [`Surface::load`] with the centre of pressure and the fins' planform
-    /// (`None` for a body) already computed: they depend on the geometry
-    /// alone, so [`super::Aerodynamics`] computes them once.
-    pub(crate) fn load_given(
-        &self,
-        center_of_pressure_m: f64,
-        planform: Option<&FinPlanform>,
-        motion: &BodyMotion,
-        air: &Air,
-        reference_radius_m: f64,
-    ) -> Load {
-        let lever_m = Vec3::new(0.0, 0.0, center_of_pressure_m - motion.center_of_mass_m);
+    /// What the surface's load needs that depends on its geometry and the
+    /// reference radius alone ([`super::Aerodynamics`] keeps them).
+    pub(crate) fn constants(&self, reference_radius_m: f64) -> SurfaceConstants {
+        let lift = match self.fin_planform() {
+            Some(planform) => Lift::Fins(planform.constants(reference_radius_m)),
+            None => Lift::Body {
+                // A body's CNα does not depend on the Mach number.
+                slope: self.normal_force_slope(0.0, reference_radius_m),
+            },
+        };
+        SurfaceConstants {
+            center_of_pressure_m: self.center_of_pressure_m(),
+            reference_area_m2: std::f64::consts::PI * reference_radius_m * reference_radius_m,
+            lift,
+        }
+    }
+}
+
+/// How a surface's CNα depends on the Mach number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Lift {
+    /// A body of revolution: a constant CNα, per radian.
+    Body { slope: f64 },
+    /// A fin set, with its roll moment.
+    Fins(FinConstants),
+}
+
+/// A surface reduced to what its load (V.56), (V.57) needs: its centre of
+/// pressure, the reference area and its CNα(M) (with the fins' roll
+/// coefficients), computed once from the geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SurfaceConstants {
+    /// Axis coordinate of the centre of pressure, m.
+    pub(crate) center_of_pressure_m: f64,
+    reference_area_m2: f64,
+    lift: Lift,
+}
+
+impl SurfaceConstants {
+    /// [`Surface::load`] (V.56), (V.57). Allocates nothing.
+    #[inline]
+    pub(crate) fn load(&self, motion: &BodyMotion, air: &Air) -> Load {
+        let lever_m = Vec3::new(0.0, 0.0, self.center_of_pressure_m - motion.center_of_mass_m);
         let stream_m_s = -(motion.air_velocity_m_s + motion.angular_velocity_rad_s.cross(&lever_m));
-        let speed_m_s = stream_m_s.norm();
+        let lateral_squared = stream_m_s.x * stream_m_s.x + stream_m_s.y * stream_m_s.y;
+        let speed_m_s = (lateral_squared + stream_m_s.z * stream_m_s.z).sqrt();
         if speed_m_s == 0.0 {
             return Load::default();
         }
         let mach = speed_m_s / air.speed_of_sound_m_s;
+        let (slope, roll_n_m) = match &self.lift {
+            Lift::Body { slope } => (*slope, 0.0),
+            Lift::Fins(fins) => fins.slope_and_roll_moment(
+                mach,
+                speed_m_s,
+                air.density_kg_m3,
+                motion.angular_velocity_rad_s.z,
+            ),
+        };
         let mut load = Load::default();
-        let lateral_m_s = stream_m_s.x.hypot(stream_m_s.y);
+        let lateral_m_s = lateral_squared.sqrt();
         let axial_cosine = -stream_m_s.z / speed_m_s;
         if lateral_m_s > 0.0 && axial_cosine < 1.0 {
             let attack_rad = axial_cosine.clamp(-1.0, 1.0).acos();
-            let reference_area_m2 = std::f64::consts::PI * reference_radius_m * reference_radius_m;
             let normal_n = 0.5
                 * air.density_kg_m3
                 * speed_m_s
                 * speed_m_s
-                * reference_area_m2
-                * self.slope_given(planform, mach, reference_radius_m)
+                * self.reference_area_m2
+                * slope
                 * attack_rad;
-            load.force_n = Vec3::new(
-                normal_n * stream_m_s.x / lateral_m_s,
-                normal_n * stream_m_s.y / lateral_m_s,
-                0.0,
-            );
+            let per_lateral = normal_n / lateral_m_s;
+            load.force_n = Vec3::new(per_lateral * stream_m_s.x, per_lateral * stream_m_s.y, 0.0);
             load.moment_n_m = lever_m.cross(&load.force_n);
         }
-        if let Some(planform) = planform {
-            load.moment_n_m.z += planform.roll_moment_n_m(
-                speed_m_s,
-                mach,
-                air.density_kg_m3,
-                motion.angular_velocity_rad_s.z,
-            );
-        }
+        load.moment_n_m.z += roll_n_m;
         load
     }
 }
