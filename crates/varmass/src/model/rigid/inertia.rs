@@ -279,26 +279,52 @@ impl Assembly {
         p
     }
 
-    /// Sets the rates of `p` for element masses `masses_kg` changing at
-    /// `rates_kg_s`.
+    /// The mass and the first moment S about B at element masses
+    /// `masses_kg` (what the translation and the kinematics need).
     #[inline]
-    pub(crate) fn set_rates(&self, p: &mut MassProperties, masses_kg: &[f64], rates_kg_s: &[f64]) {
-        p.mass_rate_kg_s = 0.0;
-        p.first_moment_rate_kg_m_s = Vec3::zeros();
-        p.inertia_rate_kg_m2_s = Mat3::zeros();
-        for (e, el) in self.elements.iter().enumerate() {
-            let dm = rates_kg_s[e];
-            if dm == 0.0 {
-                continue;
-            }
-            p.mass_rate_kg_s += dm;
-            p.first_moment_rate_kg_m_s += el.centre_m * dm;
-            let per_kg = match el.per_kg_m2 {
-                Some(per_kg) => per_kg,
-                None => el.law.evaluate(masses_kg[e]).1,
-            };
-            p.inertia_rate_kg_m2_s += (per_kg + el.shift_m2) * dm;
+    pub(crate) fn mass_and_first_moment(&self, masses_kg: &[f64]) -> (f64, Vec3) {
+        let (mut mass, mut first_moment) = (self.dry_mass_kg, self.dry_first_moment_kg_m);
+        for (el, &m) in self.elements.iter().zip(masses_kg) {
+            mass += m;
+            first_moment += el.centre_m * m;
         }
+        (mass, first_moment)
+    }
+
+    /// dm/dt and dS/dt for element masses changing at `rates_kg_s`.
+    #[inline]
+    pub(crate) fn mass_rates(&self, rates_kg_s: &[f64]) -> (f64, Vec3) {
+        let (mut mass_rate, mut first_moment_rate) = (0.0, Vec3::zeros());
+        for (el, &dm) in self.elements.iter().zip(rates_kg_s) {
+            mass_rate += dm;
+            first_moment_rate += el.centre_m * dm;
+        }
+        (mass_rate, first_moment_rate)
+    }
+
+    /// The inertia about B and its rate at element masses `masses_kg`
+    /// changing at `rates_kg_s`, each element's law evaluated once:
+    /// Σ I_own(m) + m (|c|² 1 − c cᵀ) and Σ (dI_own/dm + |c|² 1 − c cᵀ) ṁ.
+    #[inline]
+    pub(crate) fn inertia_and_rate(&self, masses_kg: &[f64], rates_kg_s: &[f64]) -> (Mat3, Mat3) {
+        let (mut inertia, mut rate) = (self.dry_inertia_kg_m2, Mat3::zeros());
+        for ((el, &m), &dm) in self.elements.iter().zip(masses_kg).zip(rates_kg_s) {
+            let per_kg = match el.per_kg_m2 {
+                Some(per_kg) => {
+                    inertia += (per_kg + el.shift_m2) * m;
+                    per_kg
+                }
+                None => {
+                    let (own, per_kg) = el.law.evaluate(m);
+                    inertia += own + el.shift_m2 * m;
+                    per_kg
+                }
+            };
+            if dm != 0.0 {
+                rate += (per_kg + el.shift_m2) * dm;
+            }
+        }
+        (inertia, rate)
     }
 }
 

@@ -11,13 +11,14 @@
 
 use nalgebra::Unit;
 
-use super::body::{BodyCondition, MassModel, RigidBody, Support};
+use super::body::{BodyCondition, RigidBody, Support};
 use super::stream::BodyRate;
 use super::inertia::{Assembly, MassProperties};
 use super::kinematics::BodyKinematics;
 
 mod actions;
 mod diagnostics;
+mod evaluate;
 mod model;
 mod quantities;
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
@@ -303,6 +304,19 @@ impl RigidBodySystem {
         props: &MassProperties,
         masses: &'a [f64],
     ) -> BodyKinematics<'a> {
+        self.kinematics_of(t, frame, props.mass_kg, props.first_moment_kg_m, masses)
+    }
+
+    /// The kinematics from the mass and the first moment S about B.
+    #[inline]
+    fn kinematics_of<'a>(
+        &self,
+        t: f64,
+        frame: &Frame,
+        mass_kg: f64,
+        first_moment_kg_m: Vec3,
+        masses: &'a [f64],
+    ) -> BodyKinematics<'a> {
         BodyKinematics {
             t_s: t,
             attitude: frame.attitude,
@@ -311,9 +325,9 @@ impl RigidBodySystem {
             angle_rad: frame.angle,
             position_m: frame.position,
             velocity_m_s: frame.velocity,
-            mass_kg: props.mass_kg,
-            centre_of_mass_m: if props.mass_kg > 0.0 {
-                props.centre_of_mass_m()
+            mass_kg,
+            centre_of_mass_m: if mass_kg > 0.0 {
+                first_moment_kg_m / mass_kg
             } else {
                 Vec3::zeros()
             },
@@ -338,148 +352,8 @@ impl RigidBodySystem {
     pub fn stream_rate_kg_s(&self, k: usize, t: f64, y: &[f64]) -> f64 {
         let frame = self.frame(y);
         let masses = self.masses(y);
-        let props = self.assembly.properties(masses);
-        self.rate(k, &self.kinematics(t, &frame, &props, masses))
-    }
-
-    /// The right-hand side into `out` (the first `state_len()` components of
-    /// `y`), with an extra load on a fixed axis; returns the mass properties
-    /// with their rates. No allocation.
-    pub(crate) fn evaluate(
-        &self,
-        t: f64,
-        y: &[f64],
-        out: &mut [f64],
-        load: AxisLoad,
-    ) -> MassProperties {
-        let l = self.layout;
-        let frame = self.frame(y);
-        let masses = self.masses(y);
-        let mut p = self.assembly.properties(masses);
-        let kin = self.kinematics(t, &frame, &p, masses);
-        let omega = frame.omega;
-        let rotation = frame.rotation;
-        let v = rotation.transpose() * frame.velocity;
-        let exit = self.config.mass_model == MassModel::ExitPoint;
-        let (mut thrust, mut moment_w) = (Vec3::zeros(), Vec3::zeros());
-        // Exit-point model: Σ s q p × (ω × p), and the internal flow's
-        // momentum J = Σ s q (c_e − p) and angular momentum L = Σ s q p × c_e.
-        let mut jet_damping = Vec3::zeros();
-        let (mut flow_momentum, mut flow_angular) = (Vec3::zeros(), Vec3::zeros());
-        out[l.masses..l.len].fill(0.0);
-        for (k, s) in self.config.streams.iter().enumerate() {
-            let q = self.rate(k, &kin);
-            if q == 0.0 {
-                continue;
-            }
-            let sq = s.sign() * q;
-            let e = self.stream_element[k];
-            out[l.masses + e] += sq;
-            let point = &s.point_m;
-            let w = s.velocity.relative_m_s(point, &kin);
-            thrust += w * sq;
-            moment_w += point.cross(&w) * sq;
-            if exit {
-                let centre = &self.config.elements[e].centre_m;
-                jet_damping += point.cross(&omega.cross(point)) * sq;
-                flow_momentum += (centre - point) * sq;
-                flow_angular += point.cross(centre) * sq;
-            }
-        }
-        self.assembly
-            .set_rates(&mut p, masses, &out[l.masses..l.len]);
-        let inertia = p.inertia_kg_m2;
-        let s_vec = p.first_moment_kg_m;
-        let centre_model = kin.centre_of_mass();
-        let (force_factor, moment_factor) = self.factor.split_at(self.config.forces.len());
-        let mut force = Vec3::zeros();
-        for (f, &factor) in self.config.forces.iter().zip(force_factor) {
-            if factor != 0.0 {
-                force += f.force_n(&centre_model) * factor;
-            }
-        }
-        let mut force_b = rotation.transpose() * force;
-        let (moment_factor, load_factor) = moment_factor.split_at(self.config.moments.len());
-        let mut moment = Vec3::zeros();
-        for (m, &factor) in self.config.moments.iter().zip(moment_factor) {
-            if factor != 0.0 {
-                moment += m.body_n_m(&kin) * factor;
-            }
-        }
-        // Loads (V.60): a force at the centre of mass and a moment about it.
-        for (load, &factor) in self.config.loads.iter().zip(load_factor) {
-            if factor != 0.0 {
-                let (f, m) = load.body_n(&kin);
-                force_b += f * factor;
-                moment += m * factor;
-            }
-        }
-        if p.mass_kg > 0.0 {
-            moment += s_vec.cross(&force_b) / p.mass_kg;
-        }
-        // Angular balance about B, less S × v' (module docs).
-        let mut g = moment + moment_w
-            - omega.cross(&(s_vec.cross(&v) + inertia * omega))
-            - v.cross(&omega.cross(&s_vec));
-        if exit {
-            g += jet_damping - p.inertia_rate_kg_m2_s * omega - omega.cross(&flow_angular);
-        }
-        let solve = |m: Mat3, b: Vec3| {
-            m.cholesky()
-                .map(|c| c.solve(&b))
-                .unwrap_or_else(|| Vec3::repeat(f64::NAN))
-        };
-        match (l.translation, self.axis) {
-            (Some(i), _) => {
-                let mut f = force_b + thrust - omega.cross(&(v * p.mass_kg + omega.cross(&s_vec)));
-                if exit {
-                    f -= omega.cross(&flow_momentum) * 2.0;
-                }
-                let inertia_g = p.inertia_about_centre_of_mass_kg_m2();
-                let (omega_dot, accel) = match (&self.config.rail, self.on_rail) {
-                    // On the rail ω = 0: B's free acceleration is f / m,
-                    // of which the rail lets the part along it act (V.28).
-                    (Some(rail), true) => (
-                        Vec3::zeros(),
-                        rail.acceleration_m_s2(&(rotation * (f / p.mass_kg)), &frame.velocity),
-                    ),
-                    // Attitude held (V.29): ω = 0, B moves as a particle.
-                    _ if self.attitude_held => (Vec3::zeros(), rotation * (f / p.mass_kg)),
-                    _ => {
-                        let omega_dot = solve(inertia_g, g - s_vec.cross(&f) / p.mass_kg);
-                        let v_dot = (f - omega_dot.cross(&s_vec)) / p.mass_kg;
-                        (omega_dot, rotation * (v_dot + omega.cross(&v)))
-                    }
-                };
-                for j in 0..3 {
-                    out[i + j] = frame.velocity[j];
-                    out[i + 3 + j] = accel[j];
-                    out[l.omega + j] = omega_dot[j];
-                }
-            }
-            (None, Some(axis)) => {
-                let axial = axis.dot(&(inertia * axis)) + load.added_inertia_kg_m2;
-                out[l.omega] = (axis.dot(&g) + load.moment_n_m) / axial;
-            }
-            (None, None) => {
-                let omega_dot = solve(inertia, g);
-                for j in 0..3 {
-                    out[l.omega + j] = omega_dot[j];
-                }
-            }
-        }
-        if let Some(a) = l.attitude {
-            let q = Quat::new(y[a], y[a + 1], y[a + 2], y[a + 3]);
-            let q_dot = q * Quat::from_imag(omega) * 0.5;
-            out[a] = q_dot.w;
-            out[a + 1] = q_dot.i;
-            out[a + 2] = q_dot.j;
-            out[a + 3] = q_dot.k;
-        }
-        if let Some(i) = l.angle {
-            out[i] = y[l.omega];
-        }
-        p
+        let (mass, first_moment) = self.assembly.mass_and_first_moment(masses);
+        self.rate(k, &self.kinematics_of(t, &frame, mass, first_moment, masses))
     }
 
     fn any_active(&self, e: usize, kind: StreamKind) -> bool {
@@ -546,8 +420,8 @@ impl RigidBodySystem {
                 BodyCondition::Function { function, .. } => {
                     let frame = self.frame(y);
                     let masses = self.masses(y);
-                    let props = self.assembly.properties(masses);
-                    function(&self.kinematics(t, &frame, &props, masses))
+                    let (mass, first_moment) = self.assembly.mass_and_first_moment(masses);
+                    function(&self.kinematics_of(t, &frame, mass, first_moment, masses))
                 }
             },
         }
@@ -625,7 +499,13 @@ impl OdeSystem for RigidBodySystem {
     type State = DynState;
 
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
-        self.evaluate(t, y.as_slice(), dydt.as_mut_slice(), AxisLoad::default());
+        self.balance(
+            t,
+            y.as_slice(),
+            dydt.as_mut_slice(),
+            AxisLoad::default(),
+            false,
+        );
     }
 
     /// The nearest break point of the running streams' rate laws
