@@ -40,7 +40,10 @@ impl<S: State> Work<S> {
 /// out = y + h · Σ c_j k_j over the given terms.
 #[inline(always)]
 fn combine<S: State, const M: usize>(out: &mut S, y: &S, h: f64, terms: [(f64, &S); M]) {
-    if combine_lanes::<S, M, 4>(out, y, h, &terms) || combine_lanes::<S, M, 8>(out, y, h, &terms) {
+    if combine_lanes::<S, M, 4>(out, y, h, &terms)
+        || combine_lanes::<S, M, 8>(out, y, h, &terms)
+        || combine_lanes::<S, M, 16>(out, y, h, &terms)
+    {
         return;
     }
     let y = y.as_slice();
@@ -156,7 +159,10 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
     // err = |h| Σ(e5/sk)² / sqrt(n (Σ(e5/sk)² + 0.01 Σ(e3/sk)²)).
     let n = y.dim();
     let (err5, err3) =
-        match dop853_error_lanes::<_, 4>(w, y).or_else(|| dop853_error_lanes::<_, 8>(w, y)) {
+        match dop853_error_lanes::<_, 4>(w, y)
+            .or_else(|| dop853_error_lanes::<_, 8>(w, y))
+            .or_else(|| dop853_error_lanes::<_, 16>(w, y))
+        {
             Some(sums) => sums,
             None => dop853_error_sums(w, y),
         };
@@ -413,9 +419,21 @@ impl<S: State> Dense<S> {
         let s1 = 1.0 - s;
         // Fixed lengths for a short `DynState`: see `combine_lanes`.
         let done = match self.count {
-            3 => self.eval_lanes::<3, 4>(s, s1, out) || self.eval_lanes::<3, 8>(s, s1, out),
-            4 => self.eval_lanes::<4, 4>(s, s1, out) || self.eval_lanes::<4, 8>(s, s1, out),
-            7 => self.eval_lanes::<7, 4>(s, s1, out) || self.eval_lanes::<7, 8>(s, s1, out),
+            3 => {
+                self.eval_lanes::<3, 4>(s, s1, out)
+                    || self.eval_lanes::<3, 8>(s, s1, out)
+                    || self.eval_lanes::<3, 16>(s, s1, out)
+            }
+            4 => {
+                self.eval_lanes::<4, 4>(s, s1, out)
+                    || self.eval_lanes::<4, 8>(s, s1, out)
+                    || self.eval_lanes::<4, 16>(s, s1, out)
+            }
+            7 => {
+                self.eval_lanes::<7, 4>(s, s1, out)
+                    || self.eval_lanes::<7, 8>(s, s1, out)
+                    || self.eval_lanes::<7, 16>(s, s1, out)
+            }
             _ => false,
         };
         if done {
@@ -524,7 +542,10 @@ pub(crate) fn dop853_dense<Sys: OdeSystem>(
     let n = dense.y_old.dim();
     for r in 0..4 {
         let out = &mut dense.coefficients[3 + r];
-        if dop853_dense_row::<_, 4>(&w.k, r, h, out) || dop853_dense_row::<_, 8>(&w.k, r, h, out) {
+        if dop853_dense_row::<_, 4>(&w.k, r, h, out)
+            || dop853_dense_row::<_, 8>(&w.k, r, h, out)
+            || dop853_dense_row::<_, 16>(&w.k, r, h, out)
+        {
             continue;
         }
         for i in 0..n {
