@@ -86,7 +86,9 @@ impl DragCurve {
         }
         if !(points[low].0 <= mach && mach < points[low + 1].0) {
             // (A NaN Mach number falls through to here, and gives NaN.)
-            low = points.partition_point(|&(m, _)| m <= mach).saturating_sub(1);
+            low = points
+                .partition_point(|&(m, _)| m <= mach)
+                .saturating_sub(1);
         }
         let (low, high) = (points[low], points[low + 1]);
         low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)

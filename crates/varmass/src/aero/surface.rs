@@ -211,7 +211,11 @@ impl SurfaceConstants {
     /// [`Surface::load`] (V.56), (V.57). Allocates nothing.
     #[inline]
     pub(crate) fn load(&self, motion: &BodyMotion, air: &Air) -> Load {
-        let lever_m = Vec3::new(0.0, 0.0, self.center_of_pressure_m - motion.center_of_mass_m);
+        let lever_m = Vec3::new(
+            0.0,
+            0.0,
+            self.center_of_pressure_m - motion.center_of_mass_m,
+        );
         let stream_m_s = -(motion.air_velocity_m_s + motion.angular_velocity_rad_s.cross(&lever_m));
         let lateral_squared = stream_m_s.x * stream_m_s.x + stream_m_s.y * stream_m_s.y;
         let speed_m_s = (lateral_squared + stream_m_s.z * stream_m_s.z).sqrt();

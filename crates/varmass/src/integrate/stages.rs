@@ -158,14 +158,13 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
     // Hairer's combined 5th/3rd-order estimate:
     // err = |h| Σ(e5/sk)² / sqrt(n (Σ(e5/sk)² + 0.01 Σ(e3/sk)²)).
     let n = y.dim();
-    let (err5, err3) =
-        match dop853_error_lanes::<_, 4>(w, y)
-            .or_else(|| dop853_error_lanes::<_, 8>(w, y))
-            .or_else(|| dop853_error_lanes::<_, 16>(w, y))
-        {
-            Some(sums) => sums,
-            None => dop853_error_sums(w, y),
-        };
+    let (err5, err3) = match dop853_error_lanes::<_, 4>(w, y)
+        .or_else(|| dop853_error_lanes::<_, 8>(w, y))
+        .or_else(|| dop853_error_lanes::<_, 16>(w, y))
+    {
+        Some(sums) => sums,
+        None => dop853_error_sums(w, y),
+    };
     let mut deno = err5 + 0.01 * err3;
     if deno <= 0.0 {
         deno = 1.0;

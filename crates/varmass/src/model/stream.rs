@@ -246,9 +246,10 @@ impl RateLaw {
     #[inline]
     pub fn next_break_s(&self, started_s: f64, t: f64, direction: f64) -> Option<f64> {
         match self {
-            Self::Thrust { thrust_n: table, .. } | Self::RateTable(table) => {
-                table.next_time_s(started_s, t, direction)
+            Self::Thrust {
+                thrust_n: table, ..
             }
+            | Self::RateTable(table) => table.next_time_s(started_s, t, direction),
             _ => None,
         }
     }

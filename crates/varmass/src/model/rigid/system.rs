@@ -12,9 +12,9 @@
 use nalgebra::Unit;
 
 use super::body::{BodyCondition, RigidBody, Support};
-use super::stream::BodyRate;
 use super::inertia::{Assembly, MassProperties};
 use super::kinematics::BodyKinematics;
+use super::stream::BodyRate;
 
 mod actions;
 mod diagnostics;
@@ -353,7 +353,10 @@ impl RigidBodySystem {
         let frame = self.frame(y);
         let masses = self.masses(y);
         let (mass, first_moment) = self.assembly.mass_and_first_moment(masses);
-        self.rate(k, &self.kinematics_of(t, &frame, mass, first_moment, masses))
+        self.rate(
+            k,
+            &self.kinematics_of(t, &frame, mass, first_moment, masses),
+        )
     }
 
     fn any_active(&self, e: usize, kind: StreamKind) -> bool {
