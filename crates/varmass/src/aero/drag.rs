@@ -94,3 +94,52 @@ impl DragCurve {
         low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The segment guessed from the mean spacing is the one a binary search
+    /// finds, on an even table and on an uneven one, at the nodes and
+    /// between them.
+    #[test]
+    fn the_guessed_segment_is_the_searched_one() {
+        let even: Vec<(f64, f64)> = (0..200)
+            .map(|i| (0.01 * f64::from(i + 1), (f64::from(i) * 0.37).sin()))
+            .collect();
+        let uneven: Vec<(f64, f64)> = (0..60)
+            .map(|i| {
+                let x = f64::from(i) / 59.0;
+                (3.0 * x * x * x + 0.1 * x, (f64::from(i) * 1.3).cos())
+            })
+            .collect();
+        for points in [even, uneven] {
+            let curve = DragCurve::table(points.clone()).unwrap();
+            let (first, last) = (points[0].0, points[points.len() - 1].0);
+            for k in 0..=5000 {
+                let mach = first - 0.1 + (last - first + 0.2) * f64::from(k) / 5000.0;
+                let expected = if mach <= first {
+                    points[0].1
+                } else if mach >= last {
+                    points[points.len() - 1].1
+                } else {
+                    let upper = points.partition_point(|&(m, _)| m <= mach);
+                    let (low, high) = (points[upper - 1], points[upper]);
+                    low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)
+                };
+                assert_eq!(curve.drag_coefficient(mach), expected, "at {mach}");
+            }
+            for &(mach, cd) in &points {
+                assert_eq!(curve.drag_coefficient(mach), cd);
+            }
+        }
+        assert!(DragCurve::table(vec![(0.0, 0.4), (1.0, 0.5)])
+            .unwrap()
+            .drag_coefficient(f64::NAN)
+            .is_nan());
+        assert_eq!(
+            DragCurve::constant(0.3).unwrap().drag_coefficient(f64::NAN),
+            0.3
+        );
+    }
+}

@@ -533,3 +533,48 @@ fn validate_count(count: u32) -> Result<(), AeroError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reduced constants give the planform's CNα and roll moment, to
+    /// round-off, on both sides of β's plateau, for a canted trapezoidal set
+    /// on a body narrower than the reference and an elliptical one.
+    #[test]
+    fn constants_give_the_planforms_slope_and_roll_moment() {
+        let trapezoidal = TrapezoidalFins {
+            count: 4,
+            root_chord_m: 0.12,
+            tip_chord_m: 0.06,
+            span_m: 0.11,
+            sweep: Sweep::Length(0.03),
+            cant_angle_rad: 0.02,
+            body_radius_m: 0.05,
+            position_m: -1.0,
+            airfoil: None,
+        }
+        .planform();
+        let elliptical = EllipticalFins {
+            count: 3,
+            root_chord_m: 0.12,
+            span_m: 0.1,
+            cant_angle_rad: -0.01,
+            body_radius_m: 0.0635,
+            position_m: -1.0,
+            airfoil: Some(AirfoilLift::from_slope(5.5).unwrap()),
+        }
+        .planform();
+        let reference_radius_m = 0.0635;
+        for planform in [trapezoidal, elliptical] {
+            let constants = planform.constants(reference_radius_m);
+            for mach in [0.0, 0.3, 0.79, 0.9, 1.2, 2.5] {
+                let (slope, roll) = constants.slope_and_roll_moment(mach, 250.0, 0.9, 3.0);
+                let expected_slope = planform.normal_force_slope(mach, reference_radius_m);
+                let expected_roll = planform.roll_moment_n_m(250.0, mach, 0.9, 3.0);
+                assert!((slope - expected_slope).abs() <= 1e-14 * expected_slope.abs());
+                assert!((roll - expected_roll).abs() <= 1e-13 * expected_roll.abs());
+            }
+        }
+    }
+}

@@ -555,3 +555,27 @@ impl MassStream {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A thrust table's break points: its times shifted by the stream's
+    /// start, strictly beyond t in either direction, none past the ends.
+    #[test]
+    fn break_points_are_the_tables_times_strictly_beyond_t() {
+        let law = RateLaw::Thrust {
+            thrust_n: Table::new(vec![0.0, 0.5, 1.0, 3.0], vec![0.0, 10.0, 8.0, 0.0]).unwrap(),
+            exhaust_speed_m_s: 2000.0,
+        };
+        let start = 2.0;
+        assert_eq!(law.next_break_s(start, 0.0, 1.0), Some(2.0));
+        assert_eq!(law.next_break_s(start, 2.0, 1.0), Some(2.5));
+        assert_eq!(law.next_break_s(start, 2.7, 1.0), Some(3.0));
+        assert_eq!(law.next_break_s(start, 5.0, 1.0), None);
+        assert_eq!(law.next_break_s(start, 5.0, -1.0), Some(3.0));
+        assert_eq!(law.next_break_s(start, 2.5, -1.0), Some(2.0));
+        assert_eq!(law.next_break_s(start, 2.0, -1.0), None);
+        assert_eq!(RateLaw::constant(1.0).next_break_s(0.0, 0.0, 1.0), None);
+    }
+}
