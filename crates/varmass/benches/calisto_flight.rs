@@ -1,7 +1,7 @@
 //! Criterion bench (issue 10): one whole Calisto flight in 6-DOF, rail →
 //! landing with the drogue and the main parachute, at rtol = atol =
-//! `BENCH_TOLERANCE` (the loosest power of ten that gives the apogee to
-//! 1 cm of the 1e-12 run's; BENCHMARKS.md, "6-DOF flight (Calisto)").
+//! `BENCH_TOLERANCE` (from which on every tolerance gives the apogee to
+//! 3 mm of the 1e-12 run's; BENCHMARKS.md, "6-DOF flight (Calisto)").
 //!
 //! - `calisto/flight`: `simulate` on the built flight (the motor's
 //!   tabulation and the build outside the timed loop; `start` resets the

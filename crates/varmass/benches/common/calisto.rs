@@ -197,9 +197,10 @@ pub fn with_parachutes(flight: RocketFlight) -> RocketFlight {
         })
 }
 
-/// The bench's tolerance (rtol = atol): the loosest power of ten at which
-/// the apogee is within 1 cm of the 1e-12 run's (the table in
-/// BENCHMARKS.md, "6-DOF flight (Calisto)").
+/// The bench's tolerance (rtol = atol): from it on, every tighter tolerance
+/// gives the apogee within 3 mm of the 1e-12 run's (1e-6 and 1e-5 land
+/// within 1 cm too, but not robustly: the table in BENCHMARKS.md, "6-DOF
+/// flight (Calisto)").
 pub const BENCH_TOLERANCE: f64 = 1e-7;
 
 /// The flight's end time, s (it lands near 300 s).
