@@ -10,6 +10,9 @@ use super::error::{finite, AeroError};
 pub struct DragCurve {
     /// (Mach, C_d) points, Mach strictly increasing; one point is a constant.
     points: Vec<(f64, f64)>,
+    /// (points − 1) / (last Mach − first Mach): the segment of an evenly
+    /// spaced table at a glance (a first guess, checked; 0 for one point).
+    segments_per_mach: f64,
 }
 
 impl DragCurve {
@@ -18,6 +21,7 @@ impl DragCurve {
         finite("drag_coefficient", drag_coefficient)?;
         Ok(Self {
             points: vec![(0.0, drag_coefficient)],
+            segments_per_mach: 0.0,
         })
     }
 
@@ -37,7 +41,16 @@ impl DragCurve {
                 reason: "Mach numbers must be finite and strictly increasing, coefficients finite",
             });
         }
-        Ok(Self { points })
+        let span = points[points.len() - 1].0 - points[0].0;
+        let segments_per_mach = if span > 0.0 {
+            (points.len() - 1) as f64 / span
+        } else {
+            0.0
+        };
+        Ok(Self {
+            points,
+            segments_per_mach,
+        })
     }
 
     /// The table's points.
@@ -46,19 +59,87 @@ impl DragCurve {
     }
 
     /// C_d at Mach `mach`: linear between points, the end values beyond
-    /// them. Allocates nothing (a binary search).
+    /// them. Allocates nothing. The segment is guessed as if the points were
+    /// evenly spaced and checked (moved by up to two points), with a binary
+    /// search when that fails: the segment is the one holding `mach` in any
+    /// case.
+    #[inline]
     pub fn drag_coefficient(&self, mach: f64) -> f64 {
         let points = &self.points;
-        let (first, last) = (points[0], points[points.len() - 1]);
-        if mach <= first.0 {
+        let n = points.len();
+        let (first, last) = (points[0], points[n - 1]);
+        if n == 1 || mach <= first.0 {
             return first.1;
         }
         if mach >= last.0 {
             return last.1;
         }
-        // The first point above `mach`: 1 <= upper <= len - 1 here.
-        let upper = points.partition_point(|&(m, _)| m <= mach);
-        let (low, high) = (points[upper - 1], points[upper]);
+        // The segment [low, low + 1] with points[low].0 <= mach < points[low + 1].0.
+        let guess = ((mach - first.0) * self.segments_per_mach) as usize;
+        let mut low = guess.min(n - 2);
+        for _ in 0..2 {
+            if points[low].0 > mach {
+                low -= 1;
+            } else if points[low + 1].0 <= mach {
+                low += 1;
+            }
+        }
+        if !(points[low].0 <= mach && mach < points[low + 1].0) {
+            // (A NaN Mach number falls through to here, and gives NaN.)
+            low = points
+                .partition_point(|&(m, _)| m <= mach)
+                .saturating_sub(1);
+        }
+        let (low, high) = (points[low], points[low + 1]);
         low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The segment guessed from the mean spacing is the one a binary search
+    /// finds, on an even table and on an uneven one, at the nodes and
+    /// between them.
+    #[test]
+    fn the_guessed_segment_is_the_searched_one() {
+        let even: Vec<(f64, f64)> = (0..200)
+            .map(|i| (0.01 * f64::from(i + 1), (f64::from(i) * 0.37).sin()))
+            .collect();
+        let uneven: Vec<(f64, f64)> = (0..60)
+            .map(|i| {
+                let x = f64::from(i) / 59.0;
+                (3.0 * x * x * x + 0.1 * x, (f64::from(i) * 1.3).cos())
+            })
+            .collect();
+        for points in [even, uneven] {
+            let curve = DragCurve::table(points.clone()).unwrap();
+            let (first, last) = (points[0].0, points[points.len() - 1].0);
+            for k in 0..=5000 {
+                let mach = first - 0.1 + (last - first + 0.2) * f64::from(k) / 5000.0;
+                let expected = if mach <= first {
+                    points[0].1
+                } else if mach >= last {
+                    points[points.len() - 1].1
+                } else {
+                    let upper = points.partition_point(|&(m, _)| m <= mach);
+                    let (low, high) = (points[upper - 1], points[upper]);
+                    low.1 + (high.1 - low.1) * (mach - low.0) / (high.0 - low.0)
+                };
+                assert_eq!(curve.drag_coefficient(mach), expected, "at {mach}");
+            }
+            for &(mach, cd) in &points {
+                assert_eq!(curve.drag_coefficient(mach), cd);
+            }
+        }
+        assert!(DragCurve::table(vec![(0.0, 0.4), (1.0, 0.5)])
+            .unwrap()
+            .drag_coefficient(f64::NAN)
+            .is_nan());
+        assert_eq!(
+            DragCurve::constant(0.3).unwrap().drag_coefficient(f64::NAN),
+            0.3
+        );
     }
 }

@@ -171,19 +171,18 @@ impl<S: State> Solver<S> {
         // with as many events allocates.
         self.hits.clear();
         self.hits.reserve(n_events);
-        for i in 0..n_events {
-            if let EventKind::State(_) = sys.event_spec(i).kind {
-                self.g_old[i] = sys.event_value(i, t0, &y0);
-                run.stats.event_evals += 1;
-            }
-        }
-
         let mut t = t0;
         let mut y = y0;
         sys.rhs(t, &y, &mut run.work.k[0]);
         run.stats.rhs_evals += 1;
         if !run.work.k[0].is_finite() {
             return Err(SolveError::NonFiniteDerivative { t, y });
+        }
+        for i in 0..n_events {
+            if let EventKind::State(_) = sys.event_spec(i).kind {
+                self.g_old[i] = sys.event_value_with_derivative(i, t0, &y0, &run.work.k[0]);
+                run.stats.event_evals += 1;
+            }
         }
         match run.mode {
             OutputMode::EveryStep => run.observer.sample(t, &y),
@@ -346,11 +345,7 @@ impl<S: State> Solver<S> {
                 }
                 Method::Dopri5 => {}
             }
-            let f_slot = match method {
-                Method::Dop853 => 12,
-                Method::Dopri5 => 6,
-                Method::Rk4 => 4,
-            };
+            let f_slot = method.derivative_slot();
             if !run.work.k[f_slot].is_finite() {
                 return Err(SolveError::NonFiniteDerivative {
                     t: t_new,
@@ -377,11 +372,20 @@ impl<S: State> Solver<S> {
         }
     }
 
-    /// The nearer of `t_end` and the next time event after `t`.
+    /// The nearest of `t_end`, the next time event after `t` and, with an
+    /// adaptive step, the system's next break point
+    /// ([`OdeSystem::next_break`]).
     fn next_stop<Sys: OdeSystem<State = S>>(&self, sys: &Sys, t: f64, t_end: f64, dir: f64) -> f64 {
         let mut stop = t_end;
         for i in 0..self.g_old.len() {
             if let EventKind::Time { time_s } = sys.event_spec(i).kind {
+                if dir * (time_s - t) > 0.0 && dir * (time_s - stop) < 0.0 {
+                    stop = time_s;
+                }
+            }
+        }
+        if self.options.step_control == StepControl::Adaptive {
+            if let Some(time_s) = sys.next_break(t, dir) {
                 if dir * (time_s - t) > 0.0 && dir * (time_s - stop) < 0.0 {
                     stop = time_s;
                 }
