@@ -26,6 +26,7 @@ mod drum_and_chain_quantities;
 mod drum_rope;
 mod engine_edge_cases;
 mod event_location;
+mod flight_invariants;
 mod flight_summary;
 mod gravity_models;
 mod launch_rail;
