@@ -106,8 +106,26 @@ fn uncanted_calisto_aerodynamics() -> Aerodynamics {
 }
 
 /// The short-period system of the body at speed V, linearised from
-/// (V.56)–(V.58) as the code models them (module docs of the test):
-/// returns (decay rate σ, damped frequency ω_d) of λ = −σ ± i ω_d.
+/// (V.56)–(V.58) as the code models them, and its eigenvalue
+/// λ = −σ ± i ω_d.
+///
+/// In the plane of the motion let θ be the axis's angle, γ the path's
+/// (the centre of mass's velocity), β = θ − γ and ω = θ' (= ω_y). Surface
+/// i, at the lever l_i = z_cp,i − z_cm, meets the stream s = −(v + ω × r)
+/// at the angle β − ω l_i / V to first order; its normal force
+/// q A CNα_i(V/a) (β − ω l_i/V) pushes across the axis (|s|² and the Mach
+/// number change only to second order), and its moment about the centre
+/// of mass is l_i times that. Summing, with I the transverse inertia about
+/// the centre of mass and m the mass:
+///
+/// ```text
+///   I ω'   = −M_α β − M_q ω,           M_α = −q A Σ CNα_i l_i = q A CNα (z_cm − z_cp)
+///                                       M_q = (q A / V) Σ CNα_i l_i²
+///   m V γ' =  N_α β + (M_α / V) ω,      N_α = q A Σ CNα_i
+///   β'     =  ω − γ'
+/// ```
+///
+/// (the drag is zero, and the speed changes at O(β²)).
 struct ShortPeriod {
     /// Restoring moment slope M_α = q A Σ CNα_i (z_cm − z_cp,i), N m/rad.
     m_alpha: f64,
