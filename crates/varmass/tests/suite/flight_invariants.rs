@@ -714,8 +714,14 @@ fn flight_in_a_uniform_wind_is_the_calm_flight_seen_from_a_frame_moving_with_the
         // falls with the tolerance, by more than 30 over three decades
         // (not in proportion: the drag table's and the thrust curve's kinks
         // make the error irregular), and at 1e-13 it is below 1e-9 of the
-        // flight's scale. A defect of the invariance would stay.
-        assert!(loose / tight > 30.0, "{name}: {loose:e} -> {tight:e}");
+        // flight's scale. A defect of the invariance would stay. The mass,
+        // integrated exactly between the thrust curve's nodes (the step
+        // lands on them), differs by round-off only at either tolerance.
+        let at_round_off = loose < 1e-14 && tight < 1e-14;
+        assert!(
+            loose / tight > 30.0 || at_round_off,
+            "{name}: {loose:e} -> {tight:e}"
+        );
         assert!(tight < 1e-9, "{name}: {tight:e}");
     }
 }
