@@ -104,7 +104,62 @@ fn cpu_report() {
     );
 }
 
+/// A flight cut at `t_end` (its RHS evaluations): [`phase_report`]'s.
+#[inline(never)]
+fn flight_to(
+    model: &mut varmass::model::Augmented<varmass::model::RigidBodySystem>,
+    solver: &mut Solver<DynState>,
+    t_end: f64,
+) -> u64 {
+    simulate(model, solver, t_end, &mut ()).map_or(0, |r| r.stats.rhs_evals as u64)
+}
+
+/// `n` right-hand sides at one state: [`phase_report`]'s.
+#[inline(never)]
+fn rhs_loop<M: OdeSystem<State = DynState>>(model: &mut M, t: f64, y: &DynState, n: u32) {
+    let mut dydt = y.clone();
+    for _ in 0..n {
+        model.rhs(black_box(t), black_box(y), &mut dydt);
+        black_box(&dydt);
+    }
+}
+
+/// The flight cut at the `VARMASS_CALISTO_PHASES`-th event (from 1), then
+/// 1000 RHS in the middle of the phase before it: the RHS and instructions
+/// per phase from one callgrind run per cut, collecting `*flight_to*` or
+/// `*rhs_loop*` (BENCHMARKS.md).
+fn phase_report(only: usize) {
+    let mut built = calisto::calisto_with_parachutes()
+        .build()
+        .expect("Calisto builds");
+    let mut solver = solver();
+    let run = simulate(&mut built.model, &mut solver, T_END_S, &mut ()).expect("flies");
+    let mut cuts: Vec<(String, f64)> = run.events.iter().map(|e| (e.name.clone(), e.t)).collect();
+    cuts.dedup_by(|a, b| a.1 == b.1);
+    let mut previous = 0.0;
+    for (i, (name, t)) in cuts.iter().enumerate() {
+        if i + 1 != only {
+            previous = *t;
+            continue;
+        }
+        let rhs = flight_to(&mut built.model, &mut solver, *t);
+        eprintln!("phase cut at {name} t = {t:.4} s: {rhs} RHS to here");
+        let mid = 0.5 * (previous + t);
+        let mut model = built.model.clone();
+        let state = simulate(&mut model, &mut solver, mid, &mut ()).expect("flies");
+        rhs_loop(&mut model, state.t, &state.y, 1000);
+        previous = *t;
+    }
+}
+
 fn flights(c: &mut Criterion) {
+    if let Some(only) = std::env::var("VARMASS_CALISTO_PHASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        phase_report(only);
+        return;
+    }
     cpu_report();
     let mut group = c.benchmark_group("calisto");
     group

@@ -39,6 +39,7 @@ mod phase_driver_edge_cases;
 mod rigid_body_closed_forms;
 mod rigid_body_exit_models;
 mod rigid_body_forces;
+mod rigid_body_held_attitude;
 mod rigid_body_quantities;
 mod rigid_body_separation;
 mod round_planet;

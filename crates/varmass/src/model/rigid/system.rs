@@ -19,6 +19,7 @@ use super::stream::BodyRate;
 mod actions;
 mod diagnostics;
 mod evaluate;
+mod held;
 mod model;
 mod quantities;
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
@@ -502,6 +503,10 @@ impl OdeSystem for RigidBodySystem {
     type State = DynState;
 
     fn rhs(&mut self, t: f64, y: &DynState, dydt: &mut DynState) {
+        if self.holds_as_particle(y.as_slice()) {
+            self.held_particle(t, y.as_slice(), dydt.as_mut_slice());
+            return;
+        }
         self.balance(
             t,
             y.as_slice(),
