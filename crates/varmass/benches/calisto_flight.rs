@@ -111,13 +111,13 @@ fn flight_to(
     solver: &mut Solver<DynState>,
     t_end: f64,
 ) -> u64 {
-    simulate(model, solver, t_end, &mut ()).map_or(0, |r| r.stats.rhs_evals as u64)
+    simulate(model, solver, t_end, &mut ()).map_or(0, |r| r.stats.rhs_evals)
 }
 
 /// `n` right-hand sides at one state: [`phase_report`]'s.
 #[inline(never)]
 fn rhs_loop<M: OdeSystem<State = DynState>>(model: &mut M, t: f64, y: &DynState, n: u32) {
-    let mut dydt = y.clone();
+    let mut dydt = *y;
     for _ in 0..n {
         model.rhs(black_box(t), black_box(y), &mut dydt);
         black_box(&dydt);

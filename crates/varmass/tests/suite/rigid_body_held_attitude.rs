@@ -13,7 +13,7 @@ use crate::calisto::{calisto_with_parachutes, BENCH_TOLERANCE};
 /// The shortcut's and the general path's derivatives at (t, y) agree to
 /// round-off (1e-14 of each component's scale).
 fn assert_same(system: &mut varmass::model::RigidBodySystem, t: f64, y: &DynState) {
-    let mut fast = y.clone();
+    let mut fast = *y;
     system.rhs(t, y, &mut fast);
     let mut general = vec![f64::NAN; system.state_len()];
     system.general_rhs(t, y.as_slice(), &mut general);
@@ -39,11 +39,11 @@ fn held_attitude_shortcut_matches_the_general_balance() {
     for t_end in [60.0, 200.0] {
         let run = simulate(&mut built.model, &mut solver, t_end, &mut ()).expect("flies");
         let system = built.model.model_mut();
-        let y = run.y.clone();
+        let y = run.y;
         assert_same(system, run.t, &y);
         // Moved states: higher, faster sideways, another (unnormalised)
         // attitude quaternion.
-        let mut moved = y.clone();
+        let mut moved = y;
         let s = moved.as_mut_slice();
         s[2] += 731.0;
         s[3] += 4.5;
