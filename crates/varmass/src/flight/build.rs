@@ -54,6 +54,32 @@ pub struct Flight {
     pub(super) elevation_m: f64,
 }
 
+/// The third row of the attitude matrix R of a state (body to inertial),
+/// from its quaternion normalised: R₃ = (2(xz − wy), 2(yz + wx),
+/// 1 − 2(x² + y²)) / |q|².
+fn vertical_row(y: &[f64]) -> Vec3 {
+    let (w, x, yq, z) = (y[6], y[7], y[8], y[9]);
+    let norm = w * w + x * x + yq * yq + z * z;
+    Vec3::new(
+        2.0 * (x * z - w * yq),
+        2.0 * (yq * z + w * x),
+        w * w - x * x - yq * yq + z * z,
+    ) / norm
+}
+
+/// The height of a centre of dry mass on the axis at coordinate
+/// `axis_m` in a state: z_B + (R (0, 0, a))_z, m (V.67).
+fn dry_centre_height_m(axis_m: f64, y: &[f64]) -> f64 {
+    y[2] + vertical_row(y).z * axis_m
+}
+
+/// Its vertical velocity: v_B,z + (R (ω × (0, 0, a)))_z, m/s (V.67).
+fn dry_centre_vertical_speed_m_s(axis_m: f64, y: &[f64]) -> f64 {
+    let row = vertical_row(y);
+    let (wx, wy) = (y[10], y[11]);
+    y[5] + axis_m * (row.x * wy - row.y * wx)
+}
+
 /// The inertial position of the centre of dry mass `dry_centre_m` (body
 /// axes) in a state, m.
 pub(super) fn dry_centre_position_m(dry_centre_m: Vec3, y: &[f64]) -> Vec3 {
@@ -406,27 +432,25 @@ impl RocketFlight {
             body = body.named_force(&chute.name, drag).force_off(&chute.name);
         }
         let centre = dry_centre;
-        let watch = |name: &str, stop, f: Arc<dyn Fn(&BodyKinematics<'_>) -> f64 + Send + Sync>| {
-            BodyWatch {
+        // The watches read the centre of dry mass from the state alone
+        // (`BodyCondition::State`): no frame, masses or centre of mass.
+        let watch =
+            |name: &str, stop, f: Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>| BodyWatch {
                 name: name.to_string(),
-                condition: BodyCondition::Function {
+                condition: BodyCondition::State {
                     function: f,
                     crossing: Crossing::Falling,
                 },
                 stop,
-            }
-        };
+            };
+        let height = move |y: &[f64]| dry_centre_height_m(centre.z, y);
         body = body
             .watch(watch(
                 APOGEE,
                 false,
-                Arc::new(move |k| k.point_velocity_m_s(&centre).z),
+                Arc::new(move |_, y| dry_centre_vertical_speed_m_s(centre.z, y)),
             ))
-            .watch(watch(
-                LANDING,
-                true,
-                Arc::new(move |k| (k.position_m + k.rotation * centre).z),
-            ));
+            .watch(watch(LANDING, true, Arc::new(move |_, y| height(y))));
         let mut triggers = Vec::new();
         let mut events = vec![ScenarioEvent::new(
             MAX_SPEED,
@@ -444,7 +468,7 @@ impl RocketFlight {
                     body = body.watch(watch(
                         &name,
                         false,
-                        Arc::new(move |k| (k.position_m + k.rotation * centre).z - height_m),
+                        Arc::new(move |_, y| height(y) - height_m),
                     ));
                     name
                 }

@@ -109,6 +109,18 @@ pub enum BodyCondition {
         /// The direction.
         crossing: Crossing,
     },
+    /// A zero of a function of the time and the body's own state vector
+    /// (in [`state_names`](crate::model::Model::state_names) order),
+    /// crossed in the given direction: the same as
+    /// [`Function`](Self::Function) when the kinematics are not needed, and
+    /// cheaper (no frame, masses or centre of mass are built to check it
+    /// after each step).
+    State {
+        /// The function of (t, s; the state).
+        function: Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>,
+        /// The direction.
+        crossing: Crossing,
+    },
 }
 
 impl fmt::Debug for BodyCondition {
@@ -116,6 +128,7 @@ impl fmt::Debug for BodyCondition {
         match self {
             Self::Time { time_s } => write!(f, "Time({time_s} s)"),
             Self::Function { crossing, .. } => write!(f, "Function({crossing:?})"),
+            Self::State { crossing, .. } => write!(f, "State({crossing:?})"),
         }
     }
 }

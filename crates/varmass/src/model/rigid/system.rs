@@ -421,6 +421,7 @@ impl RigidBodySystem {
             },
             Role::Watch(w) => match &self.config.watches[w].condition {
                 BodyCondition::Time { .. } => 1.0,
+                BodyCondition::State { function, .. } => function(t, y),
                 BodyCondition::Function { function, .. } => {
                     let frame = self.frame(y);
                     let masses = self.masses(y);
@@ -560,7 +561,8 @@ impl OdeSystem for RigidBodySystem {
             }
             Role::Watch(w) => match &self.config.watches[w].condition {
                 BodyCondition::Time { time_s } => EventSpec::time(*time_s, terminal),
-                BodyCondition::Function { crossing, .. } => EventSpec::state(*crossing, terminal),
+                BodyCondition::Function { crossing, .. }
+                | BodyCondition::State { crossing, .. } => EventSpec::state(*crossing, terminal),
             },
             Role::RailExit => EventSpec::state(Crossing::Falling, terminal),
         }

@@ -64,7 +64,7 @@ impl Model for RigidBodySystem {
                     BodyCondition::Time { time_s } => {
                         !self.fired[i] && at(*time_s) && *time_s >= self.config.start_time_s
                     }
-                    BodyCondition::Function { .. } => false,
+                    BodyCondition::Function { .. } | BodyCondition::State { .. } => false,
                 },
             };
             holds.then_some(i)
