@@ -12,7 +12,7 @@ use crate::integrate::Crossing;
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
 use crate::model::rigid::{
     BodyCondition, BodyKinematics, BodyLoad, BodyRate, BodyStream, BodyWatch, DryPart, InertiaLaw,
-    JetVelocity, MassElement, MassModel, Rail, RigidBody, RigidBodySystem, Support,
+    JetVelocity, MassElement, MassModel, Rail, RigidBody, RigidBodySystem, StateFunction, Support,
 };
 use crate::model::{
     Action, Augmented, Density, EventTrigger, Extremum, Force, Kinematics, ModelAction, ModelError,
@@ -434,15 +434,14 @@ impl RocketFlight {
         let centre = dry_centre;
         // The watches read the centre of dry mass from the state alone
         // (`BodyCondition::State`): no frame, masses or centre of mass.
-        let watch =
-            |name: &str, stop, f: Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>| BodyWatch {
-                name: name.to_string(),
-                condition: BodyCondition::State {
-                    function: f,
-                    crossing: Crossing::Falling,
-                },
-                stop,
-            };
+        let watch = |name: &str, stop, f: StateFunction| BodyWatch {
+            name: name.to_string(),
+            condition: BodyCondition::State {
+                function: f,
+                crossing: Crossing::Falling,
+            },
+            stop,
+        };
         let height = move |y: &[f64]| dry_centre_height_m(centre.z, y);
         body = body
             .watch(watch(

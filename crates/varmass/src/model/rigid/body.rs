@@ -117,7 +117,7 @@ pub enum BodyCondition {
     /// after each step).
     State {
         /// The function of (t, s; the state).
-        function: Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>,
+        function: StateFunction,
         /// The direction.
         crossing: Crossing,
     },
@@ -132,6 +132,9 @@ impl fmt::Debug for BodyCondition {
         }
     }
 }
+
+/// A function of the time (s) and a body's state vector.
+pub type StateFunction = Arc<dyn Fn(f64, &[f64]) -> f64 + Send + Sync>;
 
 /// A named condition; it ends the run if `stop`, else it is recorded.
 #[derive(Debug, Clone)]

@@ -90,7 +90,9 @@ mod report;
 mod stream;
 mod system;
 
-pub use body::{BodyCondition, BodyWatch, MassModel, Moment, MomentFunction, RigidBody, Support};
+pub use body::{
+    BodyCondition, BodyWatch, MassModel, Moment, MomentFunction, RigidBody, StateFunction, Support,
+};
 pub use inertia::{DryPart, InertiaFunction, InertiaLaw, MassElement, MassProperties};
 pub use kinematics::BodyKinematics;
 pub use load::{BodyLoad, LoadFunction};
