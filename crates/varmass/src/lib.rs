@@ -17,6 +17,8 @@
 //! - [`analytic`]: the closed forms of the theory, as test oracles and for users.
 //! - [`aero`]: rocket aerodynamics by Barrowman's method as RocketPy computes
 //!   it (surfaces, centre of pressure, static margin, drag; theory §9.3).
+//! - [`dispersion`]: Monte Carlo dispersion: distributions of inputs, a
+//!   random stream per sample (ChaCha20), statistics of outputs.
 //!
 //! Equation numbers such as (8.16)
 //! cite chapter 8 of J. Awrejcewicz, *Classical Mechanics: Dynamics* (Springer,
@@ -50,6 +52,7 @@
 
 pub mod aero;
 pub mod analytic;
+pub mod dispersion;
 pub mod environment;
 pub mod flight;
 pub mod integrate;

@@ -22,6 +22,8 @@ mod calisto_flight;
 mod calisto_flight_allocation;
 mod closed_form_burnout;
 mod convergence_orders;
+mod dispersion_moments;
+mod dispersion_streams;
 mod drum_and_chain_quantities;
 mod drum_rope;
 mod engine_edge_cases;
