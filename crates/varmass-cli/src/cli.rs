@@ -1,5 +1,5 @@
 //! The command-line grammar (clap, derive): `run`, `check`, `examples`,
-//! `bench` and `motor`, each with an example in its `--help`.
+//! `bench`, `motor` and `mc`, each with an example in its `--help`.
 
 use std::path::PathBuf;
 
@@ -48,6 +48,36 @@ pub enum Command {
         after_help = "Examples:\n  varmass motor data/motors/Cesaroni_M1670.eng\n  varmass motor data/motors/keron_thrust_curve.csv --out keron\n  varmass motor motor.rse --json\n\nReads RASP .eng (a (0, 0) point is put first when the first time is after 0, as\nRocketPy does), RockSim .rse and two-column CSV (time s, thrust N; optional header).\nThrust is linear between the points and zero outside them. With --out DIR, the\nfolder gets motor.json (as --json prints) and thrust.svg / thrust.png, written\nas `varmass run --out` writes its folder. Bad files: exit code 2, at file:line:column."
     )]
     Motor(MotorArgs),
+    /// Monte Carlo dispersion: run the scenario for samples of its [[dispersion]].
+    #[command(
+        after_help = "Examples:\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000 --seed 7 --threads 2 --out mc-out\n\nEach [[dispersion]] entry of the file draws one of its values (`key`, a dotted path\nsuch as \"parameters.w\") from a distribution. Sample k draws from its own stream\n(ChaCha20 keyed by the seed, stream k), so a seed gives the same table on any number\nof threads. With --out DIR, the folder gets samples.csv (one row per sample: values\ndrawn, failure, events, final state) and mc_summary.json (mean, sd, standard error,\npercentiles 1/5/50/95/99 of every output). A first Ctrl-C keeps the samples done\n(exit code 130)."
+    )]
+    Mc(McArgs),
+}
+
+/// Arguments of `mc`.
+#[derive(Debug, Args)]
+pub struct McArgs {
+    /// The scenario file (TOML), with a [[dispersion]] section.
+    pub file: PathBuf,
+    /// Number of samples.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub samples: u64,
+    /// Seed of the random streams.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Threads to run the samples on (default: every core).
+    #[arg(long, value_name = "T", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
+    pub threads: Option<usize>,
+    /// Write samples.csv and mc_summary.json into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Tolerance overrides.
+    #[command(flatten)]
+    pub tolerances: Tolerances,
 }
 
 /// Arguments of `motor`.

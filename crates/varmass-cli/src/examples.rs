@@ -36,6 +36,7 @@ pub const EXAMPLES: &[Example] = &[
     example!("ode-tsiolkovsky-burn"),
     example!("tsiolkovsky-free"),
     example!("tsiolkovsky-vertical"),
+    example!("mc-tsiolkovsky"),
     example!("ascent-3dof"),
     example!("two-stage"),
     example!("model-rocket-parachute"),

@@ -21,6 +21,8 @@
 //! - [`record`], [`output`], [`progress`]: the run's observer, its files
 //!   (CSV, summary JSON, plots, atomic folder) and the progress bar.
 //! - [`examples`]: the bundled scenarios.
+//! - [`dispersion`], [`monte_carlo`]: `[[dispersion]]` and `varmass mc`,
+//!   Monte Carlo runs of a scenario with drawn inputs.
 //! - [`motor_files`]: motor files (RASP `.eng`, RockSim `.rse`, thrust CSV)
 //!   read into the library's thrust curves, for `varmass motor`.
 #![warn(missing_docs)]
@@ -28,10 +30,12 @@
 pub mod cli;
 pub mod commands;
 pub mod console;
+pub mod dispersion;
 pub mod error;
 pub mod examples;
 pub mod formula;
 pub mod kinds;
+pub mod monte_carlo;
 pub mod motor_files;
 pub mod number;
 pub mod output;
@@ -73,6 +77,7 @@ where
         cli::Command::Examples(args) => commands::examples::examples(args),
         cli::Command::Bench(args) => commands::bench::bench(args),
         cli::Command::Motor(args) => commands::motor::motor(args),
+        cli::Command::Mc(args) => commands::mc::mc(args),
     };
     match result {
         Ok(()) => ExitCode::from(error::EXIT_SUCCESS),

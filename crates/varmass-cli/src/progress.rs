@@ -88,3 +88,60 @@ impl Drop for Progress {
         self.finish();
     }
 }
+
+/// The progress of `varmass mc`: samples done out of those asked, on a
+/// terminal only, once the run has lasted more than [`DELAY`].
+#[derive(Debug)]
+pub struct SampleProgress {
+    enabled: bool,
+    start: Instant,
+    total: u64,
+    bar: Option<ProgressBar>,
+}
+
+impl SampleProgress {
+    /// Progress over `total` samples, shown when stderr is a terminal.
+    pub fn for_terminal(total: u64) -> Self {
+        Self {
+            enabled: std::io::stderr().is_terminal(),
+            start: Instant::now(),
+            total,
+            bar: None,
+        }
+    }
+
+    /// `done` samples have finished.
+    pub fn update(&mut self, done: u64) {
+        if !self.enabled {
+            return;
+        }
+        match &self.bar {
+            Some(bar) => bar.set_position(done),
+            None if self.start.elapsed() >= DELAY => {
+                let bar =
+                    ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr());
+                if let Ok(style) = ProgressStyle::default_bar()
+                    .template("{elapsed_precise} [{bar:40}] {pos}/{len} samples, {eta} left")
+                {
+                    bar.set_style(style.progress_chars("=> "));
+                }
+                bar.set_position(done);
+                self.bar = Some(bar);
+            }
+            None => {}
+        }
+    }
+
+    /// Removes the bar.
+    pub fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Drop for SampleProgress {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}

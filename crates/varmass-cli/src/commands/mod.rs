@@ -1,9 +1,10 @@
-//! The commands: `run`, `check`, `examples`, `bench` and `motor`. Each returns
+//! The commands: `run`, `check`, `examples`, `bench`, `motor` and `mc`. Each returns
 //! `anyhow::Result`; `main` turns the error into its exit code.
 
 pub mod bench;
 pub mod check;
 pub mod examples;
+pub mod mc;
 pub mod motor;
 pub mod run;
 

@@ -8,8 +8,14 @@
 //! finishes before the handler tidies and exits. A process killed outright
 //! (SIGKILL) cannot tidy: the next run into the same DIR does
 //! ([`tidy_stale`](super::staging::tidy_stale)).
+//!
+//! `varmass mc` keeps its finished samples instead ([`keep_finished`]): the
+//! first signal only asks the run to stop ([`requested`]), so that the
+//! samples under way finish and the output is written; a second signal
+//! tidies and exits as above.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock, PoisonError};
 use std::time::Duration;
 
@@ -25,6 +31,12 @@ static ACTIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 /// Whether the handler is installed (once per process).
 static INSTALLED: OnceLock<bool> = OnceLock::new();
 
+/// Whether the first signal only asks the run to stop ([`keep_finished`]).
+static KEEP_FINISHED: AtomicBool = AtomicBool::new(false);
+
+/// Whether a signal asked the run to stop.
+static REQUESTED: AtomicBool = AtomicBool::new(false);
+
 /// The registry, locked (a panic elsewhere does not stop the tidying).
 pub fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
     ACTIVE.lock().unwrap_or_else(PoisonError::into_inner)
@@ -35,8 +47,24 @@ pub fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
 /// already, in a program embedding this library), signals keep their
 /// default effect and the next run tidies.
 pub fn watch(folder: &Path) {
-    INSTALLED.get_or_init(|| ctrlc::set_handler(on_signal).is_ok());
+    install();
     hold().push(folder.to_path_buf());
+}
+
+fn install() {
+    INSTALLED.get_or_init(|| ctrlc::set_handler(on_signal).is_ok());
+}
+
+/// Makes the first signal ask the run to stop rather than end the process
+/// ([`requested`] turns true); a second one ends it as before.
+pub fn keep_finished() {
+    KEEP_FINISHED.store(true, Ordering::SeqCst);
+    install();
+}
+
+/// Whether a signal has asked the run to stop (under [`keep_finished`]).
+pub fn requested() -> bool {
+    REQUESTED.load(Ordering::Relaxed)
 }
 
 /// Unregisters `folder` (written and moved in, or removed).
@@ -46,6 +74,12 @@ pub fn forget(folder: &Path) {
 
 /// The handler: removes every registered folder, then exits.
 fn on_signal() {
+    if KEEP_FINISHED.load(Ordering::SeqCst) && !REQUESTED.swap(true, Ordering::SeqCst) {
+        console::note(
+            "varmass: interrupted: finishing the samples under way and keeping those done (interrupt again to abandon them)",
+        );
+        return;
+    }
     let active = hold();
     for folder in active.iter() {
         // The main thread may still be creating a file in it: try again.

@@ -42,10 +42,15 @@ pub const OUTPUT_FILES: &[&str] = &[
     "motor.json",
     "thrust.svg",
     "thrust.png",
+    "samples.csv",
+    "mc_summary.json",
 ];
 
 /// The file that marks a folder as a `varmass motor` output.
 pub const MOTOR_MARKER: &str = "motor.json";
+
+/// The file that marks a folder as a `varmass mc` output.
+pub const MC_MARKER: &str = "mc_summary.json";
 
 /// Keys every varmass summary has at its top level.
 const SUMMARY_KEYS: &[&str] = &["scenario", "kind", "units", "events", "final", "stats"];
@@ -93,6 +98,7 @@ pub fn refusal(folder: &Path) -> Result<Option<String>> {
     let mut count = 0usize;
     let mut has_marker = false;
     let mut has_motor_marker = false;
+    let mut has_mc_marker = false;
     for entry in
         fs::read_dir(folder).with_context(|| format!("cannot read {}", folder.display()))?
     {
@@ -103,6 +109,7 @@ pub fn refusal(folder: &Path) -> Result<Option<String>> {
         if is_file && OUTPUT_FILES.contains(&name.as_str()) {
             has_marker |= name == MARKER;
             has_motor_marker |= name == MOTOR_MARKER;
+            has_mc_marker |= name == MC_MARKER;
         } else {
             let shown = if entry.file_type().map(|t| t.is_dir()).unwrap_or(false) {
                 format!("{name}/")
@@ -127,16 +134,19 @@ pub fn refusal(folder: &Path) -> Result<Option<String>> {
             shown.join(", ")
         )));
     }
-    if !has_marker && !has_motor_marker {
-        return Ok(Some(format!("it holds no {MARKER} (nor {MOTOR_MARKER})")));
+    if !has_marker && !has_motor_marker && !has_mc_marker {
+        return Ok(Some(format!(
+            "it holds no {MARKER} (nor {MOTOR_MARKER}, nor {MC_MARKER})"
+        )));
     }
-    let markers: [(bool, &str, SummaryCheck); 2] = [
+    let markers: [(bool, &str, SummaryCheck); 3] = [
         (has_marker, MARKER, is_summary),
         (
             has_motor_marker,
             MOTOR_MARKER,
             crate::commands::motor::is_motor_summary,
         ),
+        (has_mc_marker, MC_MARKER, crate::commands::mc::is_mc_summary),
     ];
     for (present, marker, check) in markers {
         if !present {

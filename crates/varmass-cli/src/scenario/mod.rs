@@ -36,6 +36,7 @@ pub const SHARED_SECTIONS: &[&str] = &[
     "integrals",
     "diagnostics",
     "output",
+    "dispersion",
 ];
 
 /// Keys of `[scenario]`.

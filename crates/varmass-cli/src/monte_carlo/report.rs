@@ -1,0 +1,296 @@
+//! The statistics of a Monte Carlo run: every numeric input and output's
+//! mean, standard deviation, standard error of the mean, extremes and
+//! percentiles 1, 5, 50, 95, 99 (the library's
+//! [`Statistics`](varmass::dispersion::Statistics): Welford in sample-index
+//! order, type-7 percentiles), as `mc_summary.json` and as text.
+//!
+//! Inputs count every sample run (a failed sample drew its values too);
+//! outputs count the samples that succeeded and have the output (an event
+//! that a sample did not reach is missing from it). Nothing in the summary
+//! depends on the thread count or the timing, so the same seed gives the
+//! same file.
+
+use serde_json::{json, Map, Value};
+use varmass::dispersion::{Statistics, PERCENTILES};
+
+use crate::dispersion::Entry;
+use crate::monte_carlo::columns::{Cell, Columns};
+use crate::monte_carlo::sample::SampleRow;
+use crate::number::format_rounded;
+
+/// The summary's file name.
+pub const SUMMARY_FILE: &str = "mc_summary.json";
+
+/// The value of `kind` in `mc_summary.json`.
+pub const KIND: &str = "monte_carlo";
+
+/// Most failures the summary lists one by one (all are counted).
+pub const LISTED_FAILURES: usize = 1000;
+
+/// Gathers the rows, in index order.
+#[derive(Debug)]
+pub struct Tally {
+    /// Each numeric input's values, by sample.
+    inputs: Vec<Vec<f64>>,
+    /// Each numeric output's values over the samples that succeeded.
+    outputs: Vec<Vec<f64>>,
+    /// The nominal run's outputs.
+    nominal: Vec<Cell>,
+    /// Samples run.
+    pub completed: u64,
+    /// Samples that failed.
+    pub failed: u64,
+    failures: Vec<(u64, String)>,
+    /// Samples that had outputs without a column, and the first such names.
+    unlisted_samples: u64,
+    unlisted_names: Vec<String>,
+}
+
+impl Tally {
+    /// A tally for `entries` and `columns`, beside the nominal run's cells.
+    pub fn new(entries: &[Entry], columns: &Columns, nominal: Vec<Cell>) -> Self {
+        Self {
+            inputs: vec![Vec::new(); entries.len()],
+            outputs: vec![Vec::new(); columns.len()],
+            nominal,
+            completed: 0,
+            failed: 0,
+            failures: Vec::new(),
+            unlisted_samples: 0,
+            unlisted_names: Vec::new(),
+        }
+    }
+
+    /// Adds the next row (rows come in index order).
+    pub fn add(&mut self, row: &SampleRow) {
+        self.completed += 1;
+        for (values, cell) in self.inputs.iter_mut().zip(&row.inputs) {
+            values.push(cell.number());
+        }
+        if let Some(reason) = &row.failure {
+            self.failed += 1;
+            if self.failures.len() < LISTED_FAILURES {
+                self.failures.push((row.index, reason.clone()));
+            }
+            return;
+        }
+        for (values, cell) in self.outputs.iter_mut().zip(&row.outputs) {
+            values.push(cell.number());
+        }
+        if !row.unlisted.is_empty() {
+            self.unlisted_samples += 1;
+            for name in &row.unlisted {
+                if self.unlisted_names.len() < 5 && !self.unlisted_names.contains(name) {
+                    self.unlisted_names.push(name.clone());
+                }
+            }
+        }
+    }
+}
+
+/// What the summary says of the run around its statistics.
+#[derive(Debug, Clone)]
+pub struct RunFacts {
+    /// The scenario's name and kind.
+    pub scenario: String,
+    /// Its kind.
+    pub scenario_kind: String,
+    /// The file, as the user named it.
+    pub file: String,
+    /// The seed.
+    pub seed: u64,
+    /// Samples asked for.
+    pub samples: u64,
+    /// Whether the run was interrupted before all were done.
+    pub interrupted: bool,
+}
+
+fn number(v: f64) -> Value {
+    serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
+}
+
+fn statistics_json(stats: &Statistics) -> Map<String, Value> {
+    let mut map = Map::new();
+    map.insert("count".into(), json!(stats.count));
+    map.insert("mean".into(), number(stats.mean));
+    map.insert("sd".into(), number(stats.sd));
+    map.insert("standard_error".into(), number(stats.standard_error));
+    map.insert("min".into(), number(stats.min));
+    map.insert("max".into(), number(stats.max));
+    for (p, v) in PERCENTILES.iter().zip(stats.percentiles) {
+        map.insert(format!("p{p}"), number(v));
+    }
+    map
+}
+
+/// The summary, built once the rows are in.
+#[derive(Debug, Clone)]
+pub struct McSummary {
+    /// `mc_summary.json`'s content.
+    pub json: Value,
+    /// The text `varmass mc` prints.
+    pub text: String,
+}
+
+/// The statistics of one line of the text: name, unit, statistics.
+type Line = (String, String, Option<Statistics>);
+
+impl Tally {
+    /// The summary of the run.
+    pub fn summary(&self, facts: &RunFacts, entries: &[Entry], columns: &Columns) -> McSummary {
+        let mut inputs = Vec::new();
+        let mut lines_in: Vec<Line> = Vec::new();
+        for (entry, values) in entries.iter().zip(&self.inputs) {
+            let stats = if entry.numeric {
+                Statistics::of(values)
+            } else {
+                None
+            };
+            let mut item = Map::new();
+            item.insert("key".into(), json!(entry.key));
+            item.insert("distribution".into(), json!(entry.distribution));
+            item.insert("parameters".into(), json!(entry.parameters));
+            if let Some(s) = &stats {
+                item.insert("statistics".into(), Value::Object(statistics_json(s)));
+            }
+            inputs.push(Value::Object(item));
+            lines_in.push((
+                format!(
+                    "{} ({} {})",
+                    entry.key, entry.distribution, entry.parameters
+                ),
+                String::new(),
+                stats,
+            ));
+        }
+        let mut outputs = Map::new();
+        let mut lines_out: Vec<Line> = Vec::new();
+        for (i, (name, unit)) in columns.list.iter().enumerate() {
+            if !columns.numeric[i] {
+                continue;
+            }
+            let stats = Statistics::of(&self.outputs[i]);
+            let mut item = Map::new();
+            item.insert("unit".into(), json!(unit));
+            item.insert(
+                "nominal".into(),
+                number(self.nominal.get(i).map_or(f64::NAN, Cell::number)),
+            );
+            match &stats {
+                Some(s) => item.extend(statistics_json(s)),
+                None => {
+                    item.insert("count".into(), json!(0));
+                }
+            }
+            outputs.insert(name.clone(), Value::Object(item));
+            if shown_in_text(name) {
+                lines_out.push((name.clone(), unit.clone(), stats));
+            }
+        }
+        let mut notes = Vec::new();
+        if self.unlisted_samples > 0 {
+            notes.push(format!(
+                "{} samples had outputs that the nominal run does not (such as `{}`): they are not in the table",
+                self.unlisted_samples,
+                self.unlisted_names.join("`, `")
+            ));
+        }
+        if facts.interrupted {
+            notes.push(format!(
+                "interrupted: {} of {} samples ran (samples 0 to {}), and are kept",
+                self.completed,
+                facts.samples,
+                self.completed.saturating_sub(1)
+            ));
+        }
+        let json = json!({
+            "kind": KIND,
+            "scenario": facts.scenario,
+            "scenario_kind": facts.scenario_kind,
+            "file": facts.file,
+            "seed": facts.seed,
+            "samples": facts.samples,
+            "completed": self.completed,
+            "succeeded": self.completed - self.failed,
+            "failed": self.failed,
+            "interrupted": facts.interrupted,
+            "percentiles": PERCENTILES,
+            "percentile_rule": "linear between order statistics (type 7): h = (n - 1) p / 100, x[floor h] + (h - floor h) (x[floor h + 1] - x[floor h])",
+            "inputs": inputs,
+            "outputs": outputs,
+            "failures": self.failures.iter().map(|(k, r)| json!({"sample": k, "reason": r})).collect::<Vec<_>>(),
+            "notes": notes,
+        });
+        let mut text = format!(
+            "monte carlo: \"{}\" ({}), seed {}: {} samples, {} succeeded, {} failed\n",
+            facts.scenario,
+            facts.scenario_kind,
+            facts.seed,
+            self.completed,
+            self.completed - self.failed,
+            self.failed
+        );
+        text.push_str(&table_text("inputs", &lines_in));
+        text.push_str(&table_text("outputs", &lines_out));
+        for (k, reason) in self.failures.iter().take(5) {
+            text.push_str(&format!("failed: sample {k}: {reason}\n"));
+        }
+        if self.failed > 5 {
+            text.push_str(&format!(
+                "failed: ... and {} more (see {SUMMARY_FILE})\n",
+                self.failed - 5
+            ));
+        }
+        for note in &notes {
+            text.push_str(&format!("note: {note}\n"));
+        }
+        McSummary { json, text }
+    }
+}
+
+/// Whether the text shows output `name`: event times, the final time and
+/// state, and the kind's report (the JSON has every output).
+fn shown_in_text(name: &str) -> bool {
+    !name.starts_with("stats.")
+}
+
+/// Significant digits of the text's statistics.
+const DIGITS: usize = 7;
+
+fn table_text(title: &str, lines: &[Line]) -> String {
+    if lines.is_empty() {
+        return String::new();
+    }
+    let label = |(name, unit, _): &Line| crate::output::labelled(name, unit);
+    let width = lines
+        .iter()
+        .map(|l| label(l).chars().count())
+        .max()
+        .unwrap_or(0);
+    let mut out = format!(
+        "{title}:\n  {:<width$}  {:>13}  {:>13}  {:>13}  {:>13}  {:>13}  {:>13}  {:>13}  {:>13}\n",
+        "", "mean", "sd", "sem", "p1", "p5", "p50", "p95", "p99"
+    );
+    for line in lines {
+        let cells: Vec<String> = match &line.2 {
+            Some(s) => [s.mean, s.sd, s.standard_error]
+                .into_iter()
+                .chain(s.percentiles)
+                .map(|v| {
+                    if v.is_nan() {
+                        "-".to_string()
+                    } else {
+                        format_rounded(v, DIGITS)
+                    }
+                })
+                .collect(),
+            None => vec!["-".to_string(); 8],
+        };
+        out.push_str(&format!("  {:<width$}", label(line)));
+        for c in cells {
+            out.push_str(&format!("  {c:>13}"));
+        }
+        out.push('\n');
+    }
+    out
+}
