@@ -1,4 +1,5 @@
-//! `varmass check FILE`: loads and checks a scenario without running it.
+//! `varmass check FILE`: loads and checks a scenario without running it,
+//! its `[[dispersion]]` (for `varmass mc`) included.
 
 use anyhow::Result;
 
@@ -23,7 +24,11 @@ pub fn counted(count: usize, noun: &str) -> String {
 /// the state, the time span, and how many parameters, events (the model's
 /// own, then the scenario's, by name) and diagnostics it has.
 pub fn check(args: &CheckArgs) -> Result<()> {
-    let scenario = kinds::load(&args.file)?;
+    let source = crate::source::Source::read(&args.file)?;
+    let scenario = kinds::load_source(&source)?;
+    let dispersed = crate::commands::mc::read_dispersion(&source)?
+        .map(|plan| format!(", {}", counted(plan.entries.len(), "dispersed value")))
+        .unwrap_or_default();
     let variables: Vec<&str> = scenario
         .simulation
         .variables()
@@ -42,7 +47,7 @@ pub fn check(args: &CheckArgs) -> Result<()> {
         n => format!("{} ({})", counted(n, "event"), listed.join(", ")),
     };
     crate::console::print(&format!(
-        "{}: ok: \"{}\" ({}), state ({}), t from {} s to {} s, {}, {}, {}\n",
+        "{}: ok: \"{}\" ({}), state ({}), t from {} s to {} s, {}, {}, {}{dispersed}\n",
         args.file.display(),
         scenario.name,
         scenario.simulation.kind(),

@@ -41,13 +41,18 @@ pub fn is_mc_summary(value: &serde_json::Value) -> bool {
 }
 
 /// Reads the `[[dispersion]]` of `source` (a file the scenario reader has
-/// accepted); bad input when it has none.
-pub fn read_plan(source: &Source) -> Result<dispersion::Plan, InputError> {
+/// accepted), if it has one.
+pub fn read_dispersion(source: &Source) -> Result<Option<dispersion::Plan>, InputError> {
     let root = reader::parse(source)?;
     let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
     allowed.extend(kinds::KINDS.iter().map(|k| k.name));
     let top = Table::root(source, &root, &allowed)?;
-    dispersion::read(&top)?.ok_or_else(|| {
+    dispersion::read(&top)
+}
+
+/// Reads the `[[dispersion]]` of `source`; bad input when it has none.
+pub fn read_plan(source: &Source) -> Result<dispersion::Plan, InputError> {
+    read_dispersion(source)?.ok_or_else(|| {
         source
             .error(0..0, "the file has no [[dispersion]] section".into())
             .expected("[[dispersion]] entries with `key` (a value of the file) and `distribution`")

@@ -30,6 +30,7 @@ mod formula_conditionals;
 mod input_gaps;
 mod interrupted_runs;
 mod launch_rail_scenarios;
+mod mc_dispersion;
 mod measured_flights;
 mod message_wording;
 mod model_bridge;
