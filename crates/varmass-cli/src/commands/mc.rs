@@ -20,7 +20,7 @@ use crate::console;
 use crate::dispersion;
 use crate::error::InputError;
 use crate::kinds;
-use crate::monte_carlo::columns::Columns;
+use crate::monte_carlo::columns::{with_events, Columns};
 use crate::monte_carlo::report::{self, RunFacts, Tally};
 use crate::monte_carlo::runner;
 use crate::monte_carlo::sample::{run_text, SampleContext, Template};
@@ -50,6 +50,34 @@ pub fn read_dispersion(source: &Source) -> Result<Option<dispersion::Plan>, Inpu
     dispersion::read(&top)
 }
 
+/// The names of the file's `[[events]]` (a model kind takes them into its
+/// model, whose own names do not list them).
+fn scenario_event_names(source: &Source) -> Vec<String> {
+    let Ok(root) = reader::parse(source) else {
+        return Vec::new();
+    };
+    let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
+    allowed.extend(kinds::KINDS.iter().map(|k| k.name));
+    let Ok(top) = Table::root(source, &root, &allowed) else {
+        return Vec::new();
+    };
+    let items = top
+        .get("events")
+        .and_then(|n| n.array().ok())
+        .unwrap_or_default();
+    items
+        .iter()
+        .filter_map(|item| {
+            item.open_table()
+                .ok()?
+                .get("name")?
+                .string()
+                .ok()
+                .map(String::from)
+        })
+        .collect()
+}
+
 /// Reads the `[[dispersion]]` of `source`; bad input when it has none.
 pub fn read_plan(source: &Source) -> Result<dispersion::Plan, InputError> {
     read_dispersion(source)?.ok_or_else(|| {
@@ -69,6 +97,10 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let nominal = run_text(&args.file, source.text.clone(), args.tolerances).map_err(|reason| {
         anyhow::anyhow!("the nominal run (the file as written) failed: {reason}")
     })?;
+    let mut events = scenario.simulation.event_names();
+    events.extend(scenario.events.events.iter().map(|e| e.name.clone()));
+    events.extend(scenario_event_names(&source));
+    let nominal = with_events(nominal, &events, scenario.simulation.variables());
     let columns = Columns::from_nominal(&nominal);
     let (nominal_cells, _) = columns.place(nominal);
     let targets: Vec<_> = plan.entries.iter().map(|e| e.target.clone()).collect();

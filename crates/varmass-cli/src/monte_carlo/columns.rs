@@ -8,9 +8,11 @@
 //! the model's published quantities included); every number of the kind's
 //! own report (`flight.apogee.height_m`, `flight.parachutes[0].open.t_s`);
 //! the solver's counts (`stats.rhs_evals`, ...). The columns are those of
-//! the nominal run (the file as written): a sample's output that the
-//! nominal run does not have (an event it did not reach) is left out and
-//! counted, and a column the sample does not have is empty.
+//! the nominal run (the file as written), with the time and state of every
+//! event the model or the scenario names that the nominal run did not reach
+//! ([`with_events`]): a sample's output that still has no column (a third
+//! firing of an event the nominal run saw twice) is left out and counted,
+//! and a column the sample does not have is empty.
 
 use std::collections::HashMap;
 
@@ -96,6 +98,36 @@ pub fn outputs(summary: &Summary) -> Vec<Output> {
         ));
     }
     out
+}
+
+/// `outputs` (the nominal run's) with columns for the events it did not
+/// reach among `events` (the model's and the scenario's, by name): each
+/// one's time and state, empty, before the final state, so that a sample
+/// that reaches one has its columns.
+pub fn with_events(
+    mut outputs: Vec<Output>,
+    events: &[String],
+    variables: &[varmass::model::QuantitySpec],
+) -> Vec<Output> {
+    let at = outputs
+        .iter()
+        .position(|(name, _, _)| name == "final.t")
+        .unwrap_or(outputs.len());
+    let mut added = Vec::new();
+    for event in events {
+        let time = format!("{event}.t");
+        if outputs.iter().any(|(name, _, _)| *name == time)
+            || added.iter().any(|(name, _, _): &Output| *name == time)
+        {
+            continue;
+        }
+        added.push((time, "s".to_string(), Cell::Empty));
+        for q in variables {
+            added.push((format!("{event}.{}", q.name), q.unit.clone(), Cell::Empty));
+        }
+    }
+    outputs.splice(at..at, added);
+    outputs
 }
 
 /// The numbers under `value`, by path.

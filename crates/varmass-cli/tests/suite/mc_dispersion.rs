@@ -345,3 +345,33 @@ fn mc_interrupted_keeps_the_samples_done() {
     assert_eq!(rows.len() as u64, completed);
     assert!(rows.iter().enumerate().all(|(k, r)| r[0] == k.to_string()));
 }
+
+#[test]
+fn mc_has_columns_for_events_the_nominal_run_does_not_reach() {
+    // x_f = w (ln 4)^2 / (2 alpha) = 38436 m nominally: `far` (x = 40 km
+    // before burnout) is reached only by the samples that burn out beyond it.
+    let dir = scratch("unreached");
+    let text = fs::read_to_string(example("mc-tsiolkovsky")).unwrap()
+        + "\n[[events]]\nname = \"far\"\nwhen = \"x - 40000\"\ndirection = \"rising\"\n";
+    fs::write(dir.join("s.toml"), text).unwrap();
+    let ran = varmass_in(&dir, &["mc", "s.toml", "--samples", "200", "--out", "out"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let s = summary(&dir.join("out"));
+    let far = &s["outputs"]["far.t"];
+    assert!(far["nominal"].is_null(), "{far}");
+    let count = far["count"].as_u64().unwrap();
+    assert!(count > 10 && count < 190, "{count}");
+    let (header, rows) = table(&dir.join("out/samples.csv"));
+    let (ifar, ix) = (
+        column(&header, "far.x [m]"),
+        column(&header, "burnout.x [m]"),
+    );
+    for row in &rows {
+        let burnout_x: f64 = row[ix].parse().unwrap();
+        assert_eq!(row[ifar].is_empty(), burnout_x < 40000.0, "{burnout_x}");
+        if !row[ifar].is_empty() {
+            assert!(relative(row[ifar].parse().unwrap(), 40000.0) < 1e-9);
+        }
+    }
+    assert!(s["notes"].as_array().unwrap().is_empty(), "{}", s["notes"]);
+}
