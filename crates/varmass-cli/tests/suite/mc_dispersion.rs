@@ -68,7 +68,7 @@ fn mc_tsiolkovsky_matches_its_closed_forms_within_standard_errors() {
     // v_f = w ln 4 with w ~ N(2000, 20): normal, mean 2000 ln 4, sd 20 ln 4.
     let (mean, sd) = (2000.0 * ln4, 20.0 * ln4);
     assert!((stat("burnout.v", "mean") - mean).abs() < 4.0 * stat("burnout.v", "standard_error"));
-    let sd_error = sd / (2.0 * samples as f64).sqrt();
+    let sd_error = sd / (2.0 * samples).sqrt();
     assert!((stat("burnout.v", "sd") - sd).abs() < 4.0 * sd_error);
     assert!(relative(stat("burnout.v", "standard_error"), sd / samples.sqrt()) < 0.05);
     assert!(relative(stat("burnout.v", "nominal"), mean) < 1e-12);
