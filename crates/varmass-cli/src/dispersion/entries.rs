@@ -51,12 +51,22 @@ pub struct Entry {
     pub distribution: &'static str,
     /// Its parameters in words, for the summary (`mean 2500, sd 25`).
     pub parameters: String,
-    /// For a choice: the TOML text of each value as the file writes it (so
-    /// that an integer stays an integer and a string a string), and the
-    /// shown value of each (the string's content, or the number).
-    pub choices: Option<Vec<(String, String)>>,
+    /// For a choice, its values (the distribution draws an index into them).
+    pub choices: Option<Vec<Choice>>,
     /// Whether the drawn value is a number (false for a choice of strings).
     pub numeric: bool,
+}
+
+/// One value of a choice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// Its TOML text as the entry's `values` writes it (so that an integer
+    /// stays an integer and a string a string): what a sample writes.
+    pub text: String,
+    /// Its value in the table: the number, or the string's content.
+    pub shown: String,
+    /// The number, for a choice of numbers.
+    pub number: Option<f64>,
 }
 
 /// The file's `[[dispersion]]`: its entries and the library's
@@ -146,9 +156,9 @@ pub fn read(top: &Table<'_>) -> Result<Option<Plan>> {
             distribution: distribution_name,
         };
         let (distribution, parameters, choices) = read.distribution()?;
-        let numeric = choices.as_ref().map_or(true, |c| {
-            c.iter().all(|(text, _)| !text.starts_with(['"', '\'']))
-        });
+        let numeric = choices
+            .as_ref()
+            .map_or(true, |c| c.iter().all(|choice| choice.number.is_some()));
         if let Some(correlation) = table.get("correlation") {
             let ct = correlation.table(CORRELATION_KEYS)?;
             let other = ct.required("key", "the `key` of another dispersion entry")?;
@@ -237,7 +247,7 @@ struct EntryReader<'t, 'a> {
 }
 
 /// A distribution, its parameters in words, and a choice's values.
-type Read = (Distribution, String, Option<Vec<(String, String)>>);
+type Read = (Distribution, String, Option<Vec<Choice>>);
 
 impl EntryReader<'_, '_> {
     /// The file's own value at the key, the default of `mean` and `mode`.
@@ -384,19 +394,25 @@ impl EntryReader<'_, '_> {
         let values_node = self.table.required("values", "[<value>, ...]")?;
         let items = values_node.array()?;
         let mut choices = Vec::new();
-        let mut numbers = Vec::new();
         let mut all_numbers = true;
         for item in &items {
             let text = item.source.slice(item.span.clone()).to_string();
             match item.value {
                 DeValue::Integer(_) | DeValue::Float(_) => {
                     let v = item.number()?;
-                    numbers.push(v);
-                    choices.push((text, format_number(v)));
+                    choices.push(Choice {
+                        text,
+                        shown: format_number(v),
+                        number: Some(v),
+                    });
                 }
                 DeValue::String(_) => {
                     all_numbers = false;
-                    choices.push((text, item.string()?.to_string()));
+                    choices.push(Choice {
+                        text,
+                        shown: item.string()?.to_string(),
+                        number: None,
+                    });
                 }
                 _ => {
                     return Err(item
@@ -426,13 +442,9 @@ impl EntryReader<'_, '_> {
             ),
             None => None,
         };
-        // A choice of strings draws an index.
-        let values = if all_numbers {
-            numbers
-        } else {
-            (0..choices.len()).map(|i| i as f64).collect()
-        };
-        let shown: Vec<&str> = choices.iter().map(|(_, s)| s.as_str()).collect();
+        // The distribution draws an index into the values.
+        let indices: Vec<f64> = (0..choices.len()).map(|i| i as f64).collect();
+        let shown: Vec<&str> = choices.iter().map(|c| c.shown.as_str()).collect();
         let words = match &weights {
             Some(w) => format!(
                 "{} with weights {}",
@@ -444,7 +456,7 @@ impl EntryReader<'_, '_> {
             ),
             None => shown.join(", "),
         };
-        let distribution = Distribution::choice(values, weights).map_err(|e| self.refused(e))?;
+        let distribution = Distribution::choice(indices, weights).map_err(|e| self.refused(e))?;
         Ok((distribution, words, Some(choices)))
     }
 }

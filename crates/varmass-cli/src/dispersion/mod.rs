@@ -18,4 +18,4 @@
 pub mod entries;
 pub mod keys;
 
-pub use entries::{read, Entry, Plan, DISTRIBUTIONS};
+pub use entries::{read, Choice, Entry, Plan, DISTRIBUTIONS};

@@ -116,18 +116,20 @@ impl SampleContext {
         let mut texts = Vec::with_capacity(values.len());
         for (entry, &value) in self.plan.entries.iter().zip(&values) {
             match &entry.choices {
-                Some(choices) => {
-                    let (text, shown) = choices
-                        .get(value as usize)
-                        .cloned()
-                        .unwrap_or_else(|| (toml_number(value), toml_number(value)));
-                    cells.push(if entry.numeric {
-                        Cell::Number(value)
-                    } else {
-                        Cell::Text(shown)
-                    });
-                    texts.push(text);
-                }
+                Some(choices) => match choices.get(value as usize) {
+                    Some(choice) => {
+                        cells.push(match choice.number {
+                            Some(number) => Cell::Number(number),
+                            None => Cell::Text(choice.shown.clone()),
+                        });
+                        texts.push(choice.text.clone());
+                    }
+                    None => {
+                        // Not reached: the choice draws an index into its values.
+                        cells.push(Cell::Empty);
+                        texts.push(toml_number(value));
+                    }
+                },
                 None => {
                     cells.push(Cell::Number(value));
                     texts.push(toml_number(value));

@@ -375,3 +375,37 @@ fn mc_has_columns_for_events_the_nominal_run_does_not_reach() {
     }
     assert!(s["notes"].as_array().unwrap().is_empty(), "{}", s["notes"]);
 }
+
+#[test]
+fn mc_choice_writes_the_values_as_the_entry_does_with_their_weights() {
+    let dir = scratch("choice");
+    let text = fs::read_to_string(example("tsiolkovsky-free")).unwrap()
+        + "\n[[dispersion]]\nkey = \"parameters.w\"\ndistribution = \"choice\"\n\
+           values = [1900, 2000, 2100]\nweights = [1.0, 2.0, 1.0]\n";
+    fs::write(dir.join("s.toml"), text).unwrap();
+    let ran = varmass_in(&dir, &["mc", "s.toml", "--samples", "400", "--out", "out"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    let (header, rows) = table(&dir.join("out/samples.csv"));
+    let (iw, iv) = (
+        column(&header, "parameters.w"),
+        column(&header, "burnout.v [m/s]"),
+    );
+    let mut counts = [0usize; 3];
+    for row in &rows {
+        let w: f64 = row[iw].parse().unwrap();
+        let slot = [1900.0, 2000.0, 2100.0].iter().position(|&c| c == w);
+        counts[slot.unwrap_or_else(|| panic!("drew {w}"))] += 1;
+        let v: f64 = row[iv].parse().unwrap();
+        assert!(relative(v, w * 4f64.ln()) < 1e-9, "{w}: {v}");
+    }
+    for (count, p) in counts.iter().zip([0.25, 0.5, 0.25]) {
+        let se = (p * (1.0 - p) / 400.0f64).sqrt();
+        assert!((*count as f64 / 400.0 - p).abs() < 4.0 * se, "{counts:?}");
+    }
+    let s = summary(&dir.join("out"));
+    assert_eq!(s["failed"].as_u64(), Some(0));
+    assert_eq!(
+        s["inputs"][0]["parameters"],
+        "1900, 2000, 2100 with weights 1, 2, 1"
+    );
+}
