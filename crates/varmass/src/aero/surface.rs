@@ -187,6 +187,47 @@ impl Surface {
     }
 }
 
+/// Up to this sine of the angle of attack [`attack_angle_rad`] sums the
+/// arcsine's series; beyond it, `atan2`.
+const ASIN_SERIES_LIMIT: f64 = 0.125;
+
+/// The arcsine's series coefficients c_n = (2n)! / (4ⁿ (n!)² (2n + 1)),
+/// n = 1 … 7: arcsin x = x (1 + Σ c_n x²ⁿ).
+const ASIN_SERIES: [f64; 7] = [
+    1.0 / 6.0,
+    3.0 / 40.0,
+    5.0 / 112.0,
+    35.0 / 1152.0,
+    63.0 / 2816.0,
+    231.0 / 13312.0,
+    143.0 / 10240.0,
+];
+
+/// min(α_t, π − α_t) of (V.56) for a stream of lateral speed
+/// |s_⊥| = `lateral_m_s` > 0, axial component s_z = `axial_m_s` and speed
+/// |s| = `speed_m_s`: since sin α_t = |s_⊥|/|s| whichever side the stream
+/// comes from, it is arcsin(|s_⊥|/|s|) = atan2(|s_⊥|, |s_z|), in [0, π/2].
+///
+/// For x = |s_⊥|/|s| ≤ 1/8 (all but the steepest angles) it is the series
+/// x (1 + Σ_{n=1}^{7} c_n x²ⁿ), whose remainder, relative to arcsin x, is at
+/// most c_8 x¹⁶ / (1 − x²) ≤ 4.2e-17 (c_8 = 6435/557056 ≈ 0.0116): below half
+/// an ulp, so the result is arcsin x to a few ulps of round-off (tested
+/// against `atan2` to 1e-15 relative). Beyond, `atan2(|s_⊥|, |s_z|)`. Unlike
+/// arccos(−s_z/|s|) near 0 or π, neither loses digits at small angles.
+#[inline]
+pub(crate) fn attack_angle_rad(lateral_m_s: f64, axial_m_s: f64, speed_m_s: f64) -> f64 {
+    let sine = lateral_m_s / speed_m_s;
+    if sine <= ASIN_SERIES_LIMIT {
+        let x2 = sine * sine;
+        let c = &ASIN_SERIES;
+        let tail = c[0]
+            + x2 * (c[1] + x2 * (c[2] + x2 * (c[3] + x2 * (c[4] + x2 * (c[5] + x2 * c[6])))));
+        sine + sine * x2 * tail
+    } else {
+        lateral_m_s.atan2(axial_m_s.abs())
+    }
+}
+
 /// How a surface's CNα depends on the Mach number.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Lift {
@@ -234,12 +275,10 @@ impl SurfaceConstants {
         };
         let mut load = Load::default();
         let lateral_m_s = lateral_squared.sqrt();
-        let axial_cosine = -stream_m_s.z / speed_m_s;
-        if lateral_m_s > 0.0 && axial_cosine < 1.0 {
+        if lateral_m_s > 0.0 {
             // α_t, or π − α_t when the stream comes from behind (V.56):
             // the normal force vanishes at α_t = π instead of jumping there.
-            let total_rad = axial_cosine.clamp(-1.0, 1.0).acos();
-            let attack_rad = total_rad.min(std::f64::consts::PI - total_rad);
+            let attack_rad = attack_angle_rad(lateral_m_s, stream_m_s.z, speed_m_s);
             let normal_n = 0.5
                 * air.density_kg_m3
                 * speed_m_s
@@ -253,5 +292,37 @@ impl SurfaceConstants {
         }
         load.moment_n_m.z += roll_n_m;
         load
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The series and `atan2` branches of [`attack_angle_rad`] agree with
+    /// atan2(|s_⊥|, |s_z|) to 1e-15 relative, from either side of the body,
+    /// and with the former min(arccos, π − arccos) where that is accurate.
+    #[test]
+    fn attack_angle_matches_atan2() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=20_000 {
+            // α_t from 1e-9 rad to π − 1e-9, dense near 0 and the series' limit.
+            let fraction = f64::from(i) / 20_000.0;
+            let alpha = 1e-9 * (std::f64::consts::PI / 1e-9).powf(fraction);
+            let alpha = alpha.min(std::f64::consts::PI - 1e-9);
+            for speed in [0.3, 37.0, 290.0] {
+                let (lateral, axial) = (speed * alpha.sin(), -speed * alpha.cos());
+                let total = (lateral * lateral + axial * axial).sqrt();
+                let got = attack_angle_rad(lateral, axial, total);
+                let reference = lateral.atan2(axial.abs());
+                worst = worst.max(((got - reference) / reference).abs());
+                if (0.2..3.0).contains(&alpha) {
+                    let old = (-axial / total).clamp(-1.0, 1.0).acos();
+                    let old = old.min(std::f64::consts::PI - old);
+                    assert!(((got - old) / old).abs() < 1e-13, "{alpha} {got} {old}");
+                }
+            }
+        }
+        assert!(worst < 1e-15, "worst relative error {worst:e}");
     }
 }
