@@ -174,7 +174,24 @@ impl Atmosphere {
     /// Density alone, kg/m³ (the same as `air_state(altitude_m).density_kg_m3`).
     #[inline]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
-        self.air_state(altitude_m).density_kg_m3
+        self.density_and_speed_of_sound(altitude_m).0
+    }
+
+    /// The density ρ, kg/m³, and the speed of sound a, m/s, at the geometric
+    /// altitude `altitude_m` (V.41), (V.42): `air_state(altitude_m)`'s
+    /// `density_kg_m3` and `speed_of_sound_m_s` bit for bit, without the
+    /// rest (a standard atmosphere skips its kinetic temperature and
+    /// Sutherland's viscosity (V.43)). Allocates nothing.
+    #[inline]
+    pub fn density_and_speed_of_sound(&self, altitude_m: f64) -> (f64, f64) {
+        match self {
+            Self::Isa => standard::isa_density_speed(altitude_m),
+            Self::Us1976 => standard::us1976_density_speed(altitude_m),
+            Self::Profile(profile) => {
+                let air = profile.air_state(altitude_m);
+                (air.density_kg_m3, air.speed_of_sound_m_s)
+            }
+        }
     }
 
     /// The lowest and highest geometric altitudes (m above sea level) the
@@ -204,6 +221,13 @@ impl SiteAtmosphere {
     #[inline]
     pub fn air_state(&self, height_m: f64) -> AirState {
         self.atmosphere.air_state(height_m + self.elevation_m)
+    }
+
+    /// The density at `height_m` above the ground, kg/m³
+    /// ([`Atmosphere::density_kg_m3`]).
+    #[inline]
+    pub fn density_kg_m3(&self, height_m: f64) -> f64 {
+        self.atmosphere.density_kg_m3(height_m + self.elevation_m)
     }
 
     /// Checks that the elevation is finite.
@@ -325,6 +349,21 @@ impl Environment {
     #[inline]
     pub fn air_state(&self, height_m: f64) -> AirState {
         self.atmosphere.air_state(height_m + self.elevation_m)
+    }
+
+    /// The density ρ, kg/m³, and the speed of sound a, m/s, at `height_m`
+    /// above the ground: `air_state(height_m)`'s, bit for bit
+    /// ([`Atmosphere::density_and_speed_of_sound`]).
+    #[inline]
+    pub fn density_and_speed_of_sound(&self, height_m: f64) -> (f64, f64) {
+        self.atmosphere
+            .density_and_speed_of_sound(height_m + self.elevation_m)
+    }
+
+    /// The density at `height_m` above the ground, kg/m³: `air_state(height_m)`'s.
+    #[inline]
+    pub fn density_kg_m3(&self, height_m: f64) -> f64 {
+        self.atmosphere.density_kg_m3(height_m + self.elevation_m)
     }
 
     /// The magnitude of gravity at `height_m` above the ground, m/s².

@@ -137,14 +137,17 @@ const US1976_MOLAR_MASS_RATIO: [f64; 13] = [
 impl Standard {
     /// The molecular temperature T_M (K) and pressure (Pa) at the
     /// geopotential height `geopotential_m` (inside the range), (V.41).
-    #[inline]
+    #[inline(always)]
     fn temperature_pressure(&self, geopotential_m: f64) -> (f64, f64) {
-        let layer = self
-            .layers
-            .iter()
-            .rev()
-            .find(|l| l.base_geopotential_m <= geopotential_m)
-            .unwrap_or(&self.layers[0]);
+        // The highest layer whose base is at or below H (the lowest layer
+        // below its base, or for a NaN), searched from the ground up: the
+        // bases increase.
+        let layers = self.layers;
+        let mut index = 0;
+        while index + 1 < layers.len() && layers[index + 1].base_geopotential_m <= geopotential_m {
+            index += 1;
+        }
+        let layer = &layers[index];
         let rise_m = geopotential_m - layer.base_geopotential_m;
         let temperature_k = layer.base_temperature_k + layer.lapse_rate_k_m * rise_m;
         let g_over_r = STANDARD_GRAVITY_M_S2 / self.gas_constant_j_kg_k;
@@ -160,19 +163,46 @@ impl Standard {
     /// The air at geometric `altitude_m` (clamped to the range), with
     /// `kinetic` turning the molecular temperature into the kinetic one.
     fn air_state(&self, altitude_m: f64, kinetic: impl Fn(f64, f64) -> f64) -> AirState {
+        let (altitude_m, molecular_k, pressure_pa) = self.molecular_state(altitude_m);
+        let temperature_k = kinetic(altitude_m, molecular_k);
+        let (density_kg_m3, speed_of_sound_m_s) =
+            self.density_and_speed_of_sound(molecular_k, pressure_pa);
+        AirState {
+            temperature_k,
+            pressure_pa,
+            density_kg_m3,
+            speed_of_sound_m_s,
+            dynamic_viscosity_pa_s: sutherland_viscosity_pa_s(temperature_k),
+        }
+    }
+
+    /// The clamped geometric altitude, m, the molecular temperature T_M, K,
+    /// and the pressure, Pa, at geometric `altitude_m` (V.40), (V.41).
+    #[inline(always)]
+    fn molecular_state(&self, altitude_m: f64) -> (f64, f64, f64) {
         let (bottom_m, top_m) = self.range_m;
         let altitude_m = altitude_m.clamp(bottom_m, top_m);
         let geopotential_m = geopotential_altitude_m(altitude_m).min(self.top_geopotential_m);
         let (molecular_k, pressure_pa) = self.temperature_pressure(geopotential_m);
-        let temperature_k = kinetic(altitude_m, molecular_k);
-        AirState {
-            temperature_k,
-            pressure_pa,
-            density_kg_m3: pressure_pa / (self.gas_constant_j_kg_k * molecular_k),
-            speed_of_sound_m_s: (HEAT_CAPACITY_RATIO * self.gas_constant_j_kg_k * molecular_k)
-                .sqrt(),
-            dynamic_viscosity_pa_s: sutherland_viscosity_pa_s(temperature_k),
-        }
+        (altitude_m, molecular_k, pressure_pa)
+    }
+
+    /// ρ = p / (R T_M) and a = √(γ R T_M) (V.41), (V.42).
+    #[inline(always)]
+    fn density_and_speed_of_sound(&self, molecular_k: f64, pressure_pa: f64) -> (f64, f64) {
+        (
+            pressure_pa / (self.gas_constant_j_kg_k * molecular_k),
+            (HEAT_CAPACITY_RATIO * self.gas_constant_j_kg_k * molecular_k).sqrt(),
+        )
+    }
+
+    /// (ρ, a) at geometric `altitude_m`, the same numbers as
+    /// [`Standard::air_state`]'s, without the kinetic temperature and
+    /// Sutherland's viscosity.
+    #[inline(always)]
+    fn density_speed(&self, altitude_m: f64) -> (f64, f64) {
+        let (_, molecular_k, pressure_pa) = self.molecular_state(altitude_m);
+        self.density_and_speed_of_sound(molecular_k, pressure_pa)
     }
 }
 
@@ -188,6 +218,20 @@ pub(super) fn sutherland_viscosity_pa_s(temperature_k: f64) -> f64 {
 #[inline(never)]
 pub(super) fn isa_air_state(altitude_m: f64) -> AirState {
     ISA.air_state(altitude_m, |_, molecular_k| molecular_k)
+}
+
+/// The ISA's (ρ, a) at geometric `altitude_m` above sea level: the
+/// `density_kg_m3` and `speed_of_sound_m_s` of [`isa_air_state`], bit for bit.
+#[inline(never)]
+pub(super) fn isa_density_speed(altitude_m: f64) -> (f64, f64) {
+    ISA.density_speed(altitude_m)
+}
+
+/// The US 1976's (ρ, a) at geometric `altitude_m` above sea level (both
+/// from the molecular temperature): those of [`us1976_air_state`], bit for bit.
+#[inline(never)]
+pub(super) fn us1976_density_speed(altitude_m: f64) -> (f64, f64) {
+    US1976.density_speed(altitude_m)
 }
 
 /// The US 1976 at geometric `altitude_m` above sea level (clamped to

@@ -312,7 +312,7 @@ impl RocketFlight {
         let env = env.clone();
         Force::Custom(Arc::new(move |k: &Kinematics| {
             let height = k.position_m.z;
-            let density = env.air_state(height).density_kg_m3;
+            let density = env.density_kg_m3(height);
             let air = k.velocity_m_s - env.wind_at(height).east_north_up_m_s();
             let drag = air * (-0.5 * density * drag_area_m2 * air.norm());
             let weight = Vec3::new(0.0, 0.0, -k.mass_kg * env.gravity_m_s2(height));
@@ -538,7 +538,7 @@ impl RocketFlight {
             let c = k.centre_of_mass_m;
             let to_body = k.rotation.transpose();
             let height = k.position_m.z + (k.rotation * c).z;
-            let air = env.air_state(height);
+            let (density_kg_m3, speed_of_sound_m_s) = env.density_and_speed_of_sound(height);
             let wind = to_body * env.wind_at(height).east_north_up_m_s();
             let velocity = to_body * k.velocity_m_s + k.angular_velocity_rad_s.cross(&c);
             let propulsion = if k.t_s < burn_end {
@@ -553,8 +553,8 @@ impl RocketFlight {
                     center_of_mass_m: c.z,
                 },
                 &Air {
-                    density_kg_m3: air.density_kg_m3,
-                    speed_of_sound_m_s: air.speed_of_sound_m_s,
+                    density_kg_m3,
+                    speed_of_sound_m_s,
                 },
                 propulsion,
             );

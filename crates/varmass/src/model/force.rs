@@ -111,7 +111,7 @@ impl Density {
 /// inlined path stays short.
 #[inline(never)]
 fn atmosphere_density_kg_m3(site: &SiteAtmosphere, altitude_m: f64) -> f64 {
-    site.air_state(altitude_m).density_kg_m3
+    site.density_kg_m3(altitude_m)
 }
 
 /// One external force.

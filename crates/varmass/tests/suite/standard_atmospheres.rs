@@ -248,3 +248,54 @@ fn an_evaluation_does_not_allocate() {
     assert_eq!(allocations, 0);
     assert!(sum > 0.0);
 }
+
+/// The density and speed of sound alone (no kinetic temperature, no
+/// Sutherland viscosity) are `air_state`'s fields bit for bit, in every
+/// model, in and beyond its range, and through an `Environment` over a site.
+#[test]
+fn density_and_speed_of_sound_equal_the_air_states_bit_for_bit() {
+    use varmass::environment::{Environment, EnvironmentSpec, ProfileNode};
+    let profile = varmass::environment::AtmosphereProfile::new(vec![
+        ProfileNode {
+            height_m: -100.0,
+            pressure_pa: 102_000.0,
+            temperature_k: 290.0,
+            wind_east_m_s: 0.0,
+            wind_north_m_s: 0.0,
+        },
+        ProfileNode {
+            height_m: 30_000.0,
+            pressure_pa: 1_200.0,
+            temperature_k: 226.0,
+            wind_east_m_s: 0.0,
+            wind_north_m_s: 0.0,
+        },
+    ])
+    .unwrap();
+    let models = [
+        Atmosphere::Isa,
+        Atmosphere::Us1976,
+        Atmosphere::Profile(std::sync::Arc::new(profile)),
+    ];
+    for model in models {
+        let env = Environment::new(EnvironmentSpec {
+            atmosphere: model.clone(),
+            elevation_m: 1_401.0,
+            ..EnvironmentSpec::default()
+        })
+        .unwrap();
+        for i in 0..=4_000 {
+            let altitude_m = -6_000.0 + 25.0 * f64::from(i) + 0.37;
+            let air = model.air_state(altitude_m);
+            let (density, speed) = model.density_and_speed_of_sound(altitude_m);
+            assert_eq!(density.to_bits(), air.density_kg_m3.to_bits(), "{altitude_m}");
+            assert_eq!(speed.to_bits(), air.speed_of_sound_m_s.to_bits(), "{altitude_m}");
+            assert_eq!(model.density_kg_m3(altitude_m).to_bits(), density.to_bits());
+            let air = env.air_state(altitude_m);
+            let (density, speed) = env.density_and_speed_of_sound(altitude_m);
+            assert_eq!(density.to_bits(), air.density_kg_m3.to_bits(), "{altitude_m}");
+            assert_eq!(speed.to_bits(), air.speed_of_sound_m_s.to_bits(), "{altitude_m}");
+            assert_eq!(env.density_kg_m3(altitude_m).to_bits(), density.to_bits());
+        }
+    }
+}
