@@ -220,8 +220,8 @@ pub(crate) fn attack_angle_rad(lateral_m_s: f64, axial_m_s: f64, speed_m_s: f64)
     if sine <= ASIN_SERIES_LIMIT {
         let x2 = sine * sine;
         let c = &ASIN_SERIES;
-        let tail = c[0]
-            + x2 * (c[1] + x2 * (c[2] + x2 * (c[3] + x2 * (c[4] + x2 * (c[5] + x2 * c[6])))));
+        let tail =
+            c[0] + x2 * (c[1] + x2 * (c[2] + x2 * (c[3] + x2 * (c[4] + x2 * (c[5] + x2 * c[6])))));
         sine + sine * x2 * tail
     } else {
         lateral_m_s.atan2(axial_m_s.abs())

@@ -154,8 +154,16 @@ impl Standard {
         let pressure_pa = if layer.lapse_rate_k_m == 0.0 {
             layer.base_pressure_pa * (-g_over_r * rise_m / layer.base_temperature_k).exp()
         } else {
+            // p_b (T_b/T)^{g0/(R L)} (V.41) as p_b exp(g0/(R L) · ln(T_b/T)):
+            // a logarithm and an exponential cost about half of `powf`. With
+            // |g0/(R L) · ln(T_b/T)| ≤ 1.6 in every layer of both standards,
+            // the rounding of the product and of ln moves p by at most
+            // ≈ 1.6 · 2 ε + ε ≈ 1e-15 relative (tested against `powf`
+            // to 2e-15 below).
             layer.base_pressure_pa
-                * (layer.base_temperature_k / temperature_k).powf(g_over_r / layer.lapse_rate_k_m)
+                * ((g_over_r / layer.lapse_rate_k_m)
+                    * (layer.base_temperature_k / temperature_k).ln())
+                .exp()
         };
         (temperature_k, pressure_pa)
     }
@@ -263,6 +271,34 @@ fn us1976_molar_mass_ratio(altitude_m: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The pressure by exp and ln is `powf`'s to 2e-15 relative, through
+    /// every layer of both standards.
+    #[test]
+    fn pressure_by_exp_ln_matches_powf() {
+        let mut worst: f64 = 0.0;
+        for model in [&ISA, &US1976] {
+            for i in 0..=200_000 {
+                let geopotential_m =
+                    -2000.0 + f64::from(i) * (model.top_geopotential_m + 2000.0) / 200_000.0;
+                let (t, p) = model.temperature_pressure(geopotential_m);
+                let layer = model
+                    .layers
+                    .iter()
+                    .rev()
+                    .find(|l| l.base_geopotential_m <= geopotential_m)
+                    .unwrap_or(&model.layers[0]);
+                if layer.lapse_rate_k_m == 0.0 {
+                    continue;
+                }
+                let g_over_r = STANDARD_GRAVITY_M_S2 / model.gas_constant_j_kg_k;
+                let reference = layer.base_pressure_pa
+                    * (layer.base_temperature_k / t).powf(g_over_r / layer.lapse_rate_k_m);
+                worst = worst.max(((p - reference) / reference).abs());
+            }
+        }
+        assert!(worst < 2e-15, "worst relative difference {worst:e}");
+    }
 
     /// The written base pressures are the continuous ones, to round-off.
     #[test]

@@ -288,13 +288,29 @@ fn density_and_speed_of_sound_equal_the_air_states_bit_for_bit() {
             let altitude_m = -6_000.0 + 25.0 * f64::from(i) + 0.37;
             let air = model.air_state(altitude_m);
             let (density, speed) = model.density_and_speed_of_sound(altitude_m);
-            assert_eq!(density.to_bits(), air.density_kg_m3.to_bits(), "{altitude_m}");
-            assert_eq!(speed.to_bits(), air.speed_of_sound_m_s.to_bits(), "{altitude_m}");
+            assert_eq!(
+                density.to_bits(),
+                air.density_kg_m3.to_bits(),
+                "{altitude_m}"
+            );
+            assert_eq!(
+                speed.to_bits(),
+                air.speed_of_sound_m_s.to_bits(),
+                "{altitude_m}"
+            );
             assert_eq!(model.density_kg_m3(altitude_m).to_bits(), density.to_bits());
             let air = env.air_state(altitude_m);
             let (density, speed) = env.density_and_speed_of_sound(altitude_m);
-            assert_eq!(density.to_bits(), air.density_kg_m3.to_bits(), "{altitude_m}");
-            assert_eq!(speed.to_bits(), air.speed_of_sound_m_s.to_bits(), "{altitude_m}");
+            assert_eq!(
+                density.to_bits(),
+                air.density_kg_m3.to_bits(),
+                "{altitude_m}"
+            );
+            assert_eq!(
+                speed.to_bits(),
+                air.speed_of_sound_m_s.to_bits(),
+                "{altitude_m}"
+            );
             assert_eq!(env.density_kg_m3(altitude_m).to_bits(), density.to_bits());
         }
     }
