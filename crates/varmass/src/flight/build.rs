@@ -534,13 +534,21 @@ impl RocketFlight {
     fn aerodynamic_load(&self, env: Arc<crate::environment::Environment>) -> BodyLoad {
         let aero = Arc::new(self.rocket.aerodynamics.clone());
         let burn_end = self.motor.thrust_curve().burn_end_s();
+        // A calm wind (a constant zero) needs no look-up nor rotation.
+        let calm =
+            matches!(env.wind(), Wind::Constant(w) if w.east_north_up_m_s() == Vec3::zeros());
         BodyLoad::Custom(Arc::new(move |k: &BodyKinematics<'_>| {
             let c = k.centre_of_mass_m;
-            let to_body = k.rotation.transpose();
-            let height = k.position_m.z + (k.rotation * c).z;
+            // The height of the centre of mass: z + (R c)_z, the third row of R.
+            let height = k.position_m.z + k.rotation.row(2).transpose().dot(&c);
             let (density_kg_m3, speed_of_sound_m_s) = env.density_and_speed_of_sound(height);
-            let wind = to_body * env.wind_at(height).east_north_up_m_s();
-            let velocity = to_body * k.velocity_m_s + k.angular_velocity_rad_s.cross(&c);
+            // v_air = Rᵀ (v − w(h)) + ω × c (V.64), Rᵀ applied without forming it.
+            let ground_air_m_s = if calm {
+                k.velocity_m_s
+            } else {
+                k.velocity_m_s - env.wind_at(height).east_north_up_m_s()
+            };
+            let velocity = k.rotation.tr_mul(&ground_air_m_s) + k.angular_velocity_rad_s.cross(&c);
             let propulsion = if k.t_s < burn_end {
                 Propulsion::PowerOn
             } else {
@@ -548,7 +556,7 @@ impl RocketFlight {
             };
             let load = aero.load(
                 &BodyMotion {
-                    air_velocity_m_s: velocity - wind,
+                    air_velocity_m_s: velocity,
                     angular_velocity_rad_s: k.angular_velocity_rad_s,
                     center_of_mass_m: c.z,
                 },
