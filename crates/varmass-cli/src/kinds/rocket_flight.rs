@@ -71,6 +71,8 @@ pub const KEYS: &[&str] = &[
     "centre_of_mass_without_motor",
     "power_off_drag",
     "power_on_drag",
+    "power_off_drag_factor",
+    "power_on_drag_factor",
     "surfaces",
     "motor",
     "orientation",

@@ -504,3 +504,45 @@ fn canopy_added_mass_moves_ndrts_landing_as_it_moves_rocketpys() {
     let shift = ((v1.1 - v0.1) - (r1.1 - r0.1)).hypot((v1.2 - v0.2) - (r1.2 - r0.2));
     assert!(shift < 0.5, "{shift} m");
 }
+
+#[test]
+fn thrust_and_drag_factors_scale_the_curves() {
+    let apogee = |tag: &str, edit: &dyn Fn(String) -> String| {
+        let summary = crate::common::run_json_text(tag, &calisto_text(edit));
+        number(&summary, "/flight/apogee/height_m")
+    };
+    let plain = apogee("factors-plain", &|t| t);
+    let ones = apogee("factors-ones", &|t| {
+        t.replace(
+            "position = -1.255 ",
+            "thrust_factor = 1.0\nposition = -1.255 ",
+        )
+        .replace(
+            "atmosphere = \"isa\"",
+            "power_off_drag_factor = 1.0\npower_on_drag_factor = 1.0\natmosphere = \"isa\"",
+        )
+    });
+    assert_eq!(ones, plain);
+    let stronger = apogee("factors-thrust", &|t| {
+        t.replace(
+            "position = -1.255 ",
+            "thrust_factor = 1.02\nposition = -1.255 ",
+        )
+    });
+    let draggier = apogee("factors-drag", &|t| {
+        t.replace(
+            "atmosphere = \"isa\"",
+            "power_off_drag_factor = 1.1\natmosphere = \"isa\"",
+        )
+    });
+    println!("apogee {plain} m; thrust x1.02: {stronger} m; power-off drag x1.1: {draggier} m");
+    assert!(stronger > plain + 10.0 && draggier < plain - 10.0);
+    let text = calisto_text(|t| {
+        t.replace(
+            "position = -1.255 ",
+            "thrust_factor = 0.0\nposition = -1.255 ",
+        )
+    });
+    let (line, column) = place(&text, "0.0\nposition = -1.255");
+    refused_at("factors-zero", &text, line, column, &["thrust_factor"]);
+}

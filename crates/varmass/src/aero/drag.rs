@@ -53,6 +53,17 @@ impl DragCurve {
         })
     }
 
+    /// The same curve with every C_d multiplied by `factor` (RocketPy's
+    /// `power_off_drag`/`power_on_drag` factors of its Monte Carlo): the
+    /// drag (V.59) scales by it at every Mach number.
+    pub fn scaled(&self, factor: f64) -> Result<Self, AeroError> {
+        finite("drag_factor", factor)?;
+        Ok(Self {
+            points: self.points.iter().map(|&(m, c)| (m, c * factor)).collect(),
+            segments_per_mach: self.segments_per_mach,
+        })
+    }
+
     /// The table's points.
     pub fn points(&self) -> &[(f64, f64)] {
         &self.points

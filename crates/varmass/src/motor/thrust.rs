@@ -98,6 +98,24 @@ impl ThrustCurve {
         &self.times_s
     }
 
+    /// The same curve with every thrust multiplied by `factor` > 0 (a
+    /// dispersion of the total impulse at a fixed burn time, as RocketPy's
+    /// `total_impulse` dispersion scales its curve): the impulse (V.30)
+    /// scales by it.
+    pub fn scaled(&self, factor: f64) -> Result<Self, ModelError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(ModelError::OutOfRange {
+                parameter: "thrust_factor".into(),
+                value: factor,
+                expected: "finite and > 0",
+            });
+        }
+        Self::new(
+            self.times_s.clone(),
+            self.thrust_n.iter().map(|t| t * factor).collect(),
+        )
+    }
+
     /// The points' thrusts, N.
     pub fn thrusts_n(&self) -> &[f64] {
         &self.thrust_n

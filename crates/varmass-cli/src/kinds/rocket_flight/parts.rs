@@ -35,6 +35,7 @@ pub const MOTOR_KEYS: &[&str] = &[
     "nozzle_position",
     "nozzle_radius",
     "throat_radius",
+    "thrust_factor",
     "position",
 ];
 
@@ -204,6 +205,13 @@ pub fn read_motor(
     let mut curve = crate::motor_files::read(&path)?.curve;
     if let Some(burn) = table.get("burn_time") {
         curve = read_burn_time(&burn, &curve, context)?;
+    }
+    if let Some(factor) = table.get("thrust_factor") {
+        // The total impulse's dispersion at a fixed burn time (V.30).
+        let f = laws::positive_constant(&factor, context)?;
+        curve = curve
+            .scaled(f)
+            .map_err(|e| factor.error(format!("the thrust curve cannot be scaled: {e}")))?;
     }
     let grains_node = table.required(
         "grains",
@@ -493,8 +501,25 @@ pub fn read_aerodynamics(
         };
     }
     let example = "\"powerOnDragCurve.csv\" or a constant such as 0.44";
-    let on = read_drag(&table.required("power_on_drag", example)?, context)?;
-    let off = read_drag(&table.required("power_off_drag", example)?, context)?;
+    let scaled = |curve: DragCurve, key: &str| -> Result<DragCurve> {
+        match table.get(key) {
+            None => Ok(curve),
+            Some(node) => {
+                let f = laws::positive_constant(&node, context)?;
+                curve
+                    .scaled(f)
+                    .map_err(|e| node.error(format!("the drag curve cannot be scaled: {e}")))
+            }
+        }
+    };
+    let on = scaled(
+        read_drag(&table.required("power_on_drag", example)?, context)?,
+        "power_on_drag_factor",
+    )?;
+    let off = scaled(
+        read_drag(&table.required("power_off_drag", example)?, context)?,
+        "power_off_drag_factor",
+    )?;
     builder
         .drag(on, off)
         .build()
