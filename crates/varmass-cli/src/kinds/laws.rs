@@ -546,3 +546,23 @@ pub fn name_list<'a>(node: &Node<'a>, choices: &[&str], what: &str) -> Result<Ve
         .map(|item| name_list_item(item, choices, what))
         .collect()
 }
+
+/// The file named by the string `node`, relative to the scenario's folder;
+/// a missing file is refused at the string, with the path it looked for.
+pub fn file_path(node: &Node<'_>, what: &str, expected: &str) -> Result<std::path::PathBuf> {
+    let name = node.string()?;
+    let folder = node
+        .source
+        .path
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    let path = folder.join(name);
+    if !path.is_file() {
+        return Err(node
+            .error(format!("cannot read the {what} `{}`", path.display()))
+            .expected(format!(
+                "{expected}, its path relative to the scenario's folder"
+            )));
+    }
+    Ok(path)
+}

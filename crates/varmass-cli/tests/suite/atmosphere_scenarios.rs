@@ -4,12 +4,14 @@
 //! weather-profile CSV is read with its errors at the CSV's line and column
 //! (exit code 2), and bad atmosphere tables are refused at their key.
 
-use crate::common::{place, refused_at, relative, repository, scratch, varmass_in};
+use crate::common::{
+    number, place, refused_at, relative, repository, run_json_with_weather, scratch, varmass_in,
+    BELLA_LUI_WEATHER as BELLA_LUI,
+};
 use serde_json::Value;
 use varmass::environment::Atmosphere;
 use varmass_cli::kinds::laws::weather::read_weather_profile;
 
-const BELLA_LUI: &str = "data/weather/bella_lui_weather_profile_2020-02-22T13Z.csv";
 const NDRT: &str = "data/weather/ndrt_2020_weather_profile_2020-02-23T16Z.csv";
 
 /// A 3-D particle thrown up and sideways with gravity and a drag of `density`.
@@ -21,22 +23,6 @@ fn thrown(density: &str) -> String {
          [[particle.forces]]\ntype = \"drag\"\ndrag_coefficient = 0.5\narea = 0.01\ndensity = {density}\n\
          [integrator]\nrtol = 1e-11\natol = 1e-11\n"
     )
-}
-
-/// Runs `text` (with the weather files copied beside it) and returns the summary.
-fn run(tag: &str, text: &str) -> Value {
-    let dir = scratch(tag);
-    std::fs::write(dir.join("s.toml"), text).unwrap();
-    std::fs::copy(repository().join(BELLA_LUI), dir.join("weather.csv")).unwrap();
-    let ran = varmass_in(&dir, &["run", "s.toml", "--json"]);
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
-    serde_json::from_str(&ran.stdout).unwrap()
-}
-
-fn number(v: &Value, pointer: &str) -> f64 {
-    v.pointer(pointer)
-        .and_then(Value::as_f64)
-        .unwrap_or_else(|| panic!("no number at {pointer} in {v}"))
 }
 
 /// The apogee's height z and the density 2 q / vx² the drag saw there
@@ -51,7 +37,7 @@ fn apogee(summary: &Value) -> (f64, f64) {
 
 #[test]
 fn a_particle_flies_through_the_standard_atmospheres() {
-    let constant = run("constant", &thrown("1.225"));
+    let constant = run_json_with_weather("constant", &thrown("1.225"));
     let (z_constant, rho_constant) = apogee(&constant);
     assert!(relative(rho_constant, 1.225) < 1e-9);
     for (model, atmosphere, elevation) in [
@@ -67,7 +53,7 @@ fn a_particle_flies_through_the_standard_atmospheres() {
             1000.0,
         ),
     ] {
-        let summary = run("standard", &thrown(model));
+        let summary = run_json_with_weather("standard", &thrown(model));
         let (z, rho) = apogee(&summary);
         let expected = atmosphere.air_state(z + elevation).density_kg_m3;
         assert!(
@@ -78,8 +64,11 @@ fn a_particle_flies_through_the_standard_atmospheres() {
         assert!(z > z_constant + 10.0, "{model}: {z} vs {z_constant}");
     }
     // Higher ground, thinner air, a higher apogee.
-    let (low, _) = apogee(&run("low", &thrown("{ model = \"isa\" }")));
-    let (high, _) = apogee(&run(
+    let (low, _) = apogee(&run_json_with_weather(
+        "low",
+        &thrown("{ model = \"isa\" }"),
+    ));
+    let (high, _) = apogee(&run_json_with_weather(
         "high",
         &thrown("{ model = \"isa\", elevation = 2000.0 }"),
     ));
@@ -88,7 +77,7 @@ fn a_particle_flies_through_the_standard_atmospheres() {
 
 #[test]
 fn a_particle_flies_through_a_weather_profile() {
-    let summary = run(
+    let summary = run_json_with_weather(
         "profile",
         &thrown("{ model = \"profile\", file = \"weather.csv\", elevation = 407.0 }"),
     );

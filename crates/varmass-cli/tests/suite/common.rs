@@ -223,3 +223,22 @@ pub fn run_json_text(tag: &str, text: &str) -> Value {
     assert_eq!(ran.code, 0, "{tag}: {}", ran.stderr);
     serde_json::from_str(&ran.stdout).expect("--json prints JSON")
 }
+
+/// The Bella Lui weather profile, from the repository's root.
+pub const BELLA_LUI_WEATHER: &str = "data/weather/bella_lui_weather_profile_2020-02-22T13Z.csv";
+
+/// Runs the scenario `text` with `--json` in a scratch folder tagged `tag`,
+/// the Bella Lui weather profile beside it as `weather.csv`; asserts exit 0
+/// and gives the summary JSON.
+pub fn run_json_with_weather(tag: &str, text: &str) -> Value {
+    let dir = scratch(tag);
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    std::fs::copy(
+        repository().join(BELLA_LUI_WEATHER),
+        dir.join("weather.csv"),
+    )
+    .unwrap();
+    let ran = varmass_in(&dir, &["run", "s.toml", "--json"]);
+    assert_eq!(ran.code, 0, "{tag}: {}", ran.stderr);
+    serde_json::from_str(&ran.stdout).expect("--json prints JSON")
+}

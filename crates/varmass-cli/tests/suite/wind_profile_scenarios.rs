@@ -6,12 +6,14 @@
 //! same wind given as a table; the old constant `wind` vector still works;
 //! bad input is refused at its place with exit code 2.
 
-use crate::common::{place, refused_at, relative, repository, scratch, varmass_in};
+use crate::common::{
+    number, place, refused_at, relative, repository, run_json_with_weather,
+    BELLA_LUI_WEATHER as BELLA_LUI,
+};
 use serde_json::Value;
 use varmass::environment::{Atmosphere, SiteAtmosphere, Somigliana};
 use varmass_cli::kinds::laws::weather::read_weather_profile;
 
-const BELLA_LUI: &str = "data/weather/bella_lui_weather_profile_2020-02-22T13Z.csv";
 const ELEVATION_M: f64 = 407.0;
 const DROP_HEIGHT_M: f64 = 2000.0;
 const MASS_KG: f64 = 1.0;
@@ -32,22 +34,6 @@ fn dropped(wind: &str) -> String {
          wind = {wind}\n\
          [integrator]\nrtol = 1e-10\natol = 1e-10\n"
     )
-}
-
-/// Runs `text` with the Bella Lui profile beside it as `weather.csv`.
-fn run(tag: &str, text: &str) -> Value {
-    let dir = scratch(tag);
-    std::fs::write(dir.join("s.toml"), text).unwrap();
-    std::fs::copy(repository().join(BELLA_LUI), dir.join("weather.csv")).unwrap();
-    let ran = varmass_in(&dir, &["run", "s.toml", "--json"]);
-    assert_eq!(ran.code, 0, "{}", ran.stderr);
-    serde_json::from_str(&ran.stdout).unwrap()
-}
-
-fn number(v: &Value, pointer: &str) -> f64 {
-    v.pointer(pointer)
-        .and_then(Value::as_f64)
-        .unwrap_or_else(|| panic!("no number at {pointer} in {v}"))
 }
 
 /// The horizontal drift (x east, y north) at the impact, m.
@@ -80,7 +66,7 @@ fn profile_as_table(elevation: Option<f64>) -> String {
 
 #[test]
 fn a_falling_particle_drifts_with_the_bella_lui_profile_wind() {
-    let summary = run("profile", &dropped("{ profile = \"weather.csv\" }"));
+    let summary = run_json_with_weather("profile", &dropped("{ profile = \"weather.csv\" }"));
     let (x, y) = drift(&summary);
     // Between 407 m and 2407 m above sea level the profile blows towards
     // the east (0.7 to 10.5 m/s) more than towards the north (1 to 2.6 m/s).
@@ -121,9 +107,12 @@ fn a_falling_particle_drifts_with_the_bella_lui_profile_wind() {
 
 #[test]
 fn the_profile_wind_equals_the_same_wind_given_as_a_table() {
-    let (x, y) = drift(&run("profile", &dropped("{ profile = \"weather.csv\" }")));
+    let (x, y) = drift(&run_json_with_weather(
+        "profile",
+        &dropped("{ profile = \"weather.csv\" }"),
+    ));
     // The elevation defaults to the density's (407 m) ...
-    let (tx, ty) = drift(&run(
+    let (tx, ty) = drift(&run_json_with_weather(
         "table",
         &dropped(&profile_as_table(Some(ELEVATION_M))),
     ));
@@ -134,18 +123,24 @@ fn the_profile_wind_equals_the_same_wind_given_as_a_table() {
     let explicit = dropped(&format!(
         "{{ profile = \"weather.csv\", elevation = {ELEVATION_M:?} }}"
     ));
-    let (ex, ey) = drift(&run("explicit", &explicit));
+    let (ex, ey) = drift(&run_json_with_weather("explicit", &explicit));
     assert!(relative(ex, x) < 1e-12 && relative(ey, y) < 1e-12);
     // ... and a table's elevation may be given: at 0 the wind is taken
     // 407 m lower, weaker there, so the drift is smaller.
-    let (lx, _) = drift(&run("low", &dropped(&profile_as_table(Some(0.0)))));
+    let (lx, _) = drift(&run_json_with_weather(
+        "low",
+        &dropped(&profile_as_table(Some(0.0))),
+    ));
     assert!(lx < 0.9 * x, "{lx} vs {x}");
 }
 
 #[test]
 fn a_constant_wind_vector_still_works_and_equals_a_flat_table() {
-    let (x, y) = drift(&run("constant", &dropped("[3.0, -2.0, 0.0]")));
-    let (tx, ty) = drift(&run(
+    let (x, y) = drift(&run_json_with_weather(
+        "constant",
+        &dropped("[3.0, -2.0, 0.0]"),
+    ));
+    let (tx, ty) = drift(&run_json_with_weather(
         "flat",
         &dropped("{ heights = [0.0, 10000.0], east = [3.0, 3.0], north = [-2.0, -2.0] }"),
     ));
@@ -156,7 +151,7 @@ fn a_constant_wind_vector_still_works_and_equals_a_flat_table() {
     );
     // Carried along at the wind's speed for the fall of about 150 s.
     let t = number(
-        &run("constant-time", &dropped("[3.0, -2.0, 0.0]")),
+        &run_json_with_weather("constant-time", &dropped("[3.0, -2.0, 0.0]")),
         "/final/t",
     );
     assert!(

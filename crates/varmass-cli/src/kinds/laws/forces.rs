@@ -5,9 +5,7 @@
 
 use std::sync::Arc;
 
-use varmass::environment::{
-    Atmosphere, AtmosphereProfile, SiteAtmosphere, SiteWind, Wind, WindNode, WindProfile,
-};
+use varmass::environment::{Atmosphere, SiteAtmosphere, SiteWind, Wind, WindNode, WindProfile};
 use varmass::math::Vec3;
 use varmass::model::{Density, Dimension, DragCoefficient, Force};
 
@@ -342,7 +340,7 @@ pub fn read_atmosphere(node: &Node<'_>, context: &Context<'_>) -> Result<SiteAtm
     let atmosphere = match model {
         "isa" => Atmosphere::Isa,
         "us1976" => Atmosphere::Us1976,
-        _ => Atmosphere::Profile(Arc::new(read_weather_file(
+        _ => Atmosphere::Profile(Arc::new(super::weather::read_weather_file(
             &table.required("file", "\"weather.csv\"")?,
         )?)),
     };
@@ -350,27 +348,6 @@ pub fn read_atmosphere(node: &Node<'_>, context: &Context<'_>) -> Result<SiteAtm
         atmosphere,
         elevation_m,
     })
-}
-
-/// The weather-profile CSV named by the string `file`, relative to the
-/// scenario's folder (see [`super::weather`]).
-fn read_weather_file(file: &Node<'_>) -> Result<AtmosphereProfile> {
-    let name = file.string()?;
-    let folder = file
-        .source
-        .path
-        .parent()
-        .unwrap_or(std::path::Path::new(""));
-    let path = folder.join(name);
-    if !path.is_file() {
-        return Err(file
-            .error(format!(
-                "cannot read the weather profile `{}`",
-                path.display()
-            ))
-            .expected("a CSV file, its path relative to the scenario's folder"));
-    }
-    super::weather::read_weather_profile(&path)
 }
 
 /// The keys of a drag's `wind = { ... }` table.
@@ -414,7 +391,7 @@ pub fn read_drag_wind(
                     .error("a wind from a `profile` file takes no table")
                     .expected("either `profile = \"weather.csv\"` or `heights`, `east`, `north`"));
             }
-            Wind::Atmosphere(Arc::new(read_weather_file(&file)?))
+            Wind::Atmosphere(Arc::new(super::weather::read_weather_file(&file)?))
         }
         (Some(_), Some(heights)) => {
             return Err(heights

@@ -57,6 +57,16 @@ pub fn read_weather_profile(path: &Path) -> Result<AtmosphereProfile, InputError
     parse_weather_profile(&Source::new(path, text))
 }
 
+/// The weather-profile CSV named by the string `file`, relative to the
+/// scenario's folder ([`super::file_path`]), read by
+/// [`read_weather_profile`].
+pub fn read_weather_file(
+    file: &crate::scenario::reader::Node<'_>,
+) -> crate::scenario::reader::Result<AtmosphereProfile> {
+    let path = super::file_path(file, "weather profile", "a CSV file")?;
+    read_weather_profile(&path)
+}
+
 /// Parses a weather profile held in `source`.
 pub fn parse_weather_profile(source: &Source) -> Result<AtmosphereProfile, InputError> {
     let text = source.text.as_str();

@@ -5,8 +5,6 @@
 //! the library's `tail_to_nose` (and the motor's
 //! `nozzle_to_combustion_chamber`) as they are read.
 
-use std::path::PathBuf;
-
 use varmass::aero::{
     Aerodynamics, AirfoilLift, AngleUnit, DragCurve, EllipticalFins, NoseCone, NoseShape, Sweep,
     Tail, TrapezoidalFins,
@@ -146,26 +144,6 @@ fn read_nose_shape(node: &Node<'_>) -> Result<NoseShape> {
         .maybe_help(nearest))
 }
 
-/// The file named by the string `node`, relative to the scenario's folder;
-/// a missing file is refused at the string, with the path it looked for.
-pub fn file_path(node: &Node<'_>, what: &str, expected: &str) -> Result<PathBuf> {
-    let name = node.string()?;
-    let folder = node
-        .source
-        .path
-        .parent()
-        .unwrap_or(std::path::Path::new(""));
-    let path = folder.join(name);
-    if !path.is_file() {
-        return Err(node
-            .error(format!("cannot read the {what} `{}`", path.display()))
-            .expected(format!(
-                "{expected}, its path relative to the scenario's folder"
-            )));
-    }
-    Ok(path)
-}
-
 fn positive(table: &Table<'_>, key: &str, example: &str, context: &Context<'_>) -> Result<f64> {
     laws::positive_constant(&table.required(key, example)?, context)
 }
@@ -201,7 +179,7 @@ pub fn read_motor(
     let table = node.table(MOTOR_KEYS)?;
     let own = Orientation::read(&table, "orientation", MOTOR_ORIENTATIONS)?;
     let file = table.required("file", "\"../data/motors/Cesaroni_M1670.eng\"")?;
-    let path = file_path(&file, "motor file", "a .eng, .rse or .csv thrust file")?;
+    let path = laws::file_path(&file, "motor file", "a .eng, .rse or .csv thrust file")?;
     let mut curve = crate::motor_files::read(&path)?.curve;
     if let Some(burn) = table.get("burn_time") {
         curve = read_burn_time(&burn, &curve, context)?;
@@ -324,7 +302,7 @@ fn read_pairs(
     expected: &str,
     line_form: &str,
 ) -> Result<(Source, Vec<(f64, f64)>)> {
-    let path = file_path(node, what, expected)?;
+    let path = laws::file_path(node, what, expected)?;
     let text = std::fs::read_to_string(&path)
         .map_err(|e| node.error(format!("cannot read the {what} `{}`: {e}", path.display())))?;
     let source = Source::new(&path, text);

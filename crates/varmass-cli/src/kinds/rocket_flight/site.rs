@@ -11,7 +11,6 @@ use varmass::environment::{
 };
 use varmass::flight::LaunchRail;
 
-use super::parts;
 use crate::kinds::laws;
 use crate::number::format_number;
 use crate::scenario::reader::{Node, Result, Table};
@@ -87,9 +86,8 @@ pub fn read_environment(table: &Table<'_>, context: &Context<'_>) -> Result<Envi
         Some(node) if matches!(node.value, toml::de::DeValue::Table(_)) => {
             let t = node.table(&["profile"])?;
             let file = t.required("profile", "\"weather.csv\"")?;
-            let path = parts::file_path(&file, "weather profile", "a weather-profile CSV")?;
-            Atmosphere::Profile(Arc::new(crate::kinds::laws::weather::read_weather_profile(
-                &path,
+            Atmosphere::Profile(Arc::new(crate::kinds::laws::weather::read_weather_file(
+                &file,
             )?))
         }
         Some(node) => match node.choice(&["isa", "us1976"])? {
