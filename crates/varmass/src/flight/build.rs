@@ -3,10 +3,11 @@
 
 use std::sync::Arc;
 
+use super::air::RocketAir;
 use super::report::{flight_report, ReportInputs};
 use super::summary::FlightSummarizer;
 use super::{ParachuteTrigger, RocketFlight};
-use crate::aero::{Air, BodyMotion, Propulsion, Surface};
+use crate::aero::Surface;
 use crate::environment::{SiteWind, Wind};
 use crate::integrate::Crossing;
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
@@ -397,13 +398,16 @@ impl RocketFlight {
                 })),
             );
         }
+        let air = Arc::new(RocketAir::new(
+            self.rocket.aerodynamics.clone(),
+            env.clone(),
+            motor.thrust_curve().burn_end_s(),
+        ));
         if self.aerodynamics_on {
-            body = body.named_load(AERODYNAMICS, self.aerodynamic_load(env.clone()));
+            body = body.named_load(AERODYNAMICS, self.aerodynamic_load(air.clone()));
         }
         body = body.report(flight_report(ReportInputs {
-            aerodynamics: Arc::new(self.rocket.aerodynamics.clone()),
-            environment: env.clone(),
-            burn_end_s: motor.thrust_curve().burn_end_s(),
+            air,
             dry_centre_m: dry_centre,
         }));
         for chute in &self.parachutes {
@@ -531,41 +535,9 @@ impl RocketFlight {
     /// pressure with the local stream (v + ω × r − wind) and the axial drag
     /// C_d(Mach), power-on until burn-out, all at the air of the centre of
     /// mass's height; force in body axes, moment about the centre of mass.
-    fn aerodynamic_load(&self, env: Arc<crate::environment::Environment>) -> BodyLoad {
-        let aero = Arc::new(self.rocket.aerodynamics.clone());
-        let burn_end = self.motor.thrust_curve().burn_end_s();
-        // A calm wind (a constant zero) needs no look-up nor rotation.
-        let calm =
-            matches!(env.wind(), Wind::Constant(w) if w.east_north_up_m_s() == Vec3::zeros());
+    fn aerodynamic_load(&self, air: Arc<RocketAir>) -> BodyLoad {
         BodyLoad::Custom(Arc::new(move |k: &BodyKinematics<'_>| {
-            let c = k.centre_of_mass_m;
-            // The height of the centre of mass: z + (R c)_z, the third row of R.
-            let height = k.position_m.z + k.rotation.row(2).transpose().dot(&c);
-            let (density_kg_m3, speed_of_sound_m_s) = env.density_and_speed_of_sound(height);
-            // v_air = Rᵀ (v − w(h)) + ω × c (V.64), Rᵀ applied without forming it.
-            let ground_air_m_s = if calm {
-                k.velocity_m_s
-            } else {
-                k.velocity_m_s - env.wind_at(height).east_north_up_m_s()
-            };
-            let velocity = k.rotation.tr_mul(&ground_air_m_s) + k.angular_velocity_rad_s.cross(&c);
-            let propulsion = if k.t_s < burn_end {
-                Propulsion::PowerOn
-            } else {
-                Propulsion::PowerOff
-            };
-            let load = aero.load(
-                &BodyMotion {
-                    air_velocity_m_s: velocity,
-                    angular_velocity_rad_s: k.angular_velocity_rad_s,
-                    center_of_mass_m: c.z,
-                },
-                &Air {
-                    density_kg_m3,
-                    speed_of_sound_m_s,
-                },
-                propulsion,
-            );
+            let load = air.load(k);
             (load.force_n, load.moment_n_m)
         }))
     }

@@ -38,6 +38,7 @@
 //! (rocket and motor without propellant) is at the origin, as RocketPy's
 //! state starts.
 
+mod air;
 mod build;
 mod report;
 mod summary;

@@ -12,8 +12,7 @@
 
 use std::sync::Arc;
 
-use crate::aero::{Aerodynamics, Air, BodyMotion, Propulsion};
-use crate::environment::Environment;
+use super::air::RocketAir;
 use crate::math::Vec3;
 use crate::model::rigid::{BodyKinematics, BodyReport};
 use crate::model::QuantitySpec;
@@ -51,12 +50,8 @@ pub(super) fn flight_quantity(name: &str) -> usize {
 
 /// What the report needs of the flight.
 pub(super) struct ReportInputs {
-    /// The rocket's aerodynamics.
-    pub aerodynamics: Arc<Aerodynamics>,
-    /// Atmosphere, wind and the site.
-    pub environment: Arc<Environment>,
-    /// The end of the thrust curve, s (power-on drag before it).
-    pub burn_end_s: f64,
+    /// The rocket's aerodynamics in its environment, as its load sees them.
+    pub air: Arc<RocketAir>,
     /// The centre of dry mass, body axes, m.
     pub dry_centre_m: Vec3,
 }
@@ -110,16 +105,12 @@ pub(super) fn flight_report(inputs: ReportInputs) -> BodyReport {
 }
 
 fn write_report(inputs: &ReportInputs, k: &BodyKinematics<'_>, out: &mut [f64]) {
-    let env = &inputs.environment;
     let dry = inputs.dry_centre_m;
     let dry_position = k.position_m + k.rotation * dry;
     let dry_velocity = k.point_velocity_m_s(&dry);
     let c = k.centre_of_mass_m;
-    let to_body = k.rotation.transpose();
-    let height = k.position_m.z + (k.rotation * c).z;
-    let air = env.air_state(height);
-    let wind = to_body * env.wind_at(height).east_north_up_m_s();
-    let air_velocity = to_body * k.velocity_m_s + k.angular_velocity_rad_s.cross(&c) - wind;
+    let (motion, air, propulsion) = inputs.air.at(k);
+    let air_velocity = motion.air_velocity_m_s;
     let air_speed = air_velocity.norm();
     let mach = air_speed / air.speed_of_sound_m_s;
     let angle_of_attack = if air_speed > 1e-6 {
@@ -130,31 +121,15 @@ fn write_report(inputs: &ReportInputs, k: &BodyKinematics<'_>, out: &mut [f64]) 
     } else {
         0.0
     };
-    let aero = &inputs.aerodynamics;
-    let propulsion = if k.t_s < inputs.burn_end_s {
-        Propulsion::PowerOn
-    } else {
-        Propulsion::PowerOff
-    };
-    let load = aero.load(
-        &BodyMotion {
-            air_velocity_m_s: air_velocity,
-            angular_velocity_rad_s: k.angular_velocity_rad_s,
-            center_of_mass_m: c.z,
-        },
-        &Air {
-            density_kg_m3: air.density_kg_m3,
-            speed_of_sound_m_s: air.speed_of_sound_m_s,
-        },
-        propulsion,
-    );
+    let aero = &inputs.air.aerodynamics;
+    let load = aero.load(&motion, &air, propulsion);
     let axis = k.rotation * Vec3::new(0.0, 0.0, 1.0);
     let horizontal = |v: Vec3| (v.x * v.x + v.y * v.y).sqrt();
     let q = k.attitude.quaternion();
     let euler = euler_angles_deg([q.w, q.i, q.j, q.k]);
     let values = [
         dry_position.z,
-        dry_position.z + env.elevation_m(),
+        dry_position.z + inputs.air.environment.elevation_m(),
         dry_velocity.norm(),
         dry_velocity.z,
         mach,
