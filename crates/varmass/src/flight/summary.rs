@@ -260,7 +260,8 @@ impl FlightSummarizer {
             // Whichever comes first: the propellant runs out, or the
             // thrust curve ends with a round-off of it left.
             _ if self.summary.burnout.is_none()
-                && (name == format!("{PROPELLANT} empty") || name == format!("{EXHAUST} end")) =>
+                && (name.strip_suffix(" empty") == Some(PROPELLANT)
+                    || name.strip_suffix(" end") == Some(EXHAUST)) =>
             {
                 self.summary.burnout = Some(instant)
             }
