@@ -23,6 +23,7 @@
 //! - [`examples`]: the bundled scenarios.
 //! - [`dispersion`], [`monte_carlo`]: `[[dispersion]]` and `varmass mc`,
 //!   Monte Carlo runs of a scenario with drawn inputs.
+//! - [`embed`]: the reader and runner in-process, for the Python bindings.
 //! - [`motor_files`]: motor files (RASP `.eng`, RockSim `.rse`, thrust CSV)
 //!   read into the library's thrust curves, for `varmass motor`.
 #![warn(missing_docs)]
@@ -31,6 +32,7 @@ pub mod cli;
 pub mod commands;
 pub mod console;
 pub mod dispersion;
+pub mod embed;
 pub mod error;
 pub mod examples;
 pub mod formula;

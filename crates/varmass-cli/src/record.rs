@@ -58,6 +58,9 @@ pub struct Recorder {
     progress: Progress,
     /// Time of the last sample written.
     last_t: Option<f64>,
+    /// The trajectory kept in memory ([`keep_in_memory`](Self::keep_in_memory)):
+    /// each sample's t then its row, one after the other.
+    memory: Option<Vec<f64>>,
 }
 
 impl Recorder {
@@ -127,7 +130,34 @@ impl Recorder {
             initial: None,
             progress,
             last_t: None,
+            memory: None,
         })
+    }
+
+    /// Keeps the trajectory in memory as well (for a program that embeds
+    /// the command line, such as the Python bindings): every sample's `t`
+    /// and row, in the columns of `trajectory.csv`
+    /// ([`columns`](Self::columns)).
+    pub fn keep_in_memory(&mut self) {
+        self.memory = Some(Vec::new());
+    }
+
+    /// The trajectory's columns after `t`: the state variables, then the
+    /// model's quantities and the scenario's diagnostics (as in
+    /// `trajectory.csv`).
+    pub fn columns(&self) -> Vec<Quantity> {
+        self.variables
+            .iter()
+            .chain(&self.diagnostic_quantities)
+            .cloned()
+            .collect()
+    }
+
+    /// The trajectory kept in memory, row after row (`t` then the
+    /// [`columns`](Self::columns)), if [`keep_in_memory`](Self::keep_in_memory)
+    /// was asked; it is left empty.
+    pub fn take_memory(&mut self) -> Option<Vec<f64>> {
+        self.memory.take()
     }
 
     /// Evaluates the diagnostics at (t, state) with the model's
@@ -267,9 +297,14 @@ impl Recorder {
     /// Ends the trajectory at the run's final point, when the samples
     /// (on a grid, say) did not reach it.
     pub fn end_trajectory(&mut self, end: &RunEnd) {
-        if self.last_t != Some(end.t) && (self.csv.is_some() || self.plot.is_some()) {
+        if self.last_t != Some(end.t) && self.keeps_rows() {
             self.sample(end.t, &end.state, &end.quantities);
         }
+    }
+
+    /// Whether the samples' rows go anywhere (a file, a plot, memory).
+    fn keeps_rows(&self) -> bool {
+        self.csv.is_some() || self.plot.is_some() || self.memory.is_some()
     }
 
     /// Removes the progress bar.
@@ -298,7 +333,7 @@ impl RunObserver for Recorder {
                 diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
             });
         }
-        if self.csv.is_none() && self.plot.is_none() {
+        if !self.keeps_rows() {
             return;
         }
         self.last_t = Some(t);
@@ -309,6 +344,10 @@ impl RunObserver for Recorder {
         self.row[offset..].copy_from_slice(&self.diagnostic_values);
         if let Some(csv) = &mut self.csv {
             csv.row(t, &self.row);
+        }
+        if let Some(memory) = &mut self.memory {
+            memory.push(t);
+            memory.extend_from_slice(&self.row);
         }
         if let Some((columns, buffer)) = &mut self.path {
             buffer.push(t, &columns.map(|i| self.row[i]));
