@@ -1,5 +1,7 @@
 //! Solving without the GIL, with Ctrl-C watched: the work runs on a thread
-//! of its own, while the calling thread, holding the GIL only for an
+//! of rayon's global pool (threads that live as long as the process, so the
+//! reader's per-thread caches of parsed formulas serve every later run),
+//! while the calling thread, holding the GIL only for an
 //! instant every [`POLL`], asks Python whether a signal is pending
 //! (`PyErr_CheckSignals`, which runs Python's SIGINT handler: a
 //! `KeyboardInterrupt`).
@@ -19,7 +21,7 @@ use pyo3::prelude::*;
 /// How often the calling thread looks for a pending signal.
 pub const POLL: Duration = Duration::from_millis(50);
 
-/// Runs `work` on a new thread without the GIL and returns its result; a
+/// Runs `work` on a pool thread without the GIL and returns its result; a
 /// pending signal's exception (Ctrl-C: `KeyboardInterrupt`) is raised
 /// instead. With `wait_after_interrupt`, `interrupt` is called and the work
 /// is waited for before raising it; without, the work is abandoned.
@@ -47,15 +49,14 @@ where
                 .map_err(|_| mpsc::RecvTimeoutError::Disconnected),
         }
     };
-    std::thread::Builder::new()
-        .name("varmass-solve".into())
-        .spawn(move || {
+    rayon::spawn(move || {
+        // A panic (a bug) must not reach rayon, whose default is to abort
+        // the process: caught, it drops the sender, and the caller raises.
+        if let Ok(result) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)) {
             // The receiver is gone only if the caller was interrupted.
-            let _ = sender.send(work());
-        })
-        .map_err(|e| {
-            pyo3::exceptions::PyRuntimeError::new_err(format!("cannot start a thread: {e}"))
-        })?;
+            let _ = sender.send(result);
+        }
+    });
     loop {
         match py.detach(|| wait(Some(POLL))) {
             Ok(result) => return Ok(result),
