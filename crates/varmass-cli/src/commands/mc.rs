@@ -23,7 +23,7 @@ use crate::kinds;
 use crate::monte_carlo::columns::{with_events, Columns};
 use crate::monte_carlo::report::{self, RunFacts, Tally};
 use crate::monte_carlo::runner;
-use crate::monte_carlo::sample::{run_text, SampleContext, Template};
+use crate::monte_carlo::sample::{run_document, SampleContext};
 use crate::monte_carlo::table::{TableWriter, SAMPLES_FILE};
 use crate::output::interrupt;
 use crate::output::Staging;
@@ -94,7 +94,8 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let scenario = kinds::load_source(&source)?;
     let plan = read_plan(&source)?;
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
-    let nominal = run_text(&args.file, source.text.clone(), args.tolerances).map_err(|reason| {
+    let document = reader::parse(&source)?;
+    let nominal = run_document(&source, &document, args.tolerances).map_err(|reason| {
         anyhow::anyhow!("the nominal run (the file as written) failed: {reason}")
     })?;
     let mut events = scenario.simulation.event_names();
@@ -103,10 +104,9 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let nominal = with_events(nominal, &events, scenario.simulation.variables());
     let columns = Columns::from_nominal(&nominal);
     let (nominal_cells, _) = columns.place(nominal);
-    let targets: Vec<_> = plan.entries.iter().map(|e| e.target.clone()).collect();
     let context = SampleContext {
-        path: args.file.clone(),
-        template: Template::new(&source.text, &targets),
+        source: &source,
+        document,
         plan,
         seed: args.seed,
         tolerances: args.tolerances,

@@ -239,7 +239,7 @@ pub fn check(
     text: &str,
     is_variable: &dyn Fn(&str) -> bool,
     suggest: &dyn Fn(&str) -> Option<String>,
-    known: &str,
+    known: &dyn Fn() -> String,
 ) -> Result<Vec<String>, Problem> {
     let tokens = tokenize(text)?;
     if tokens.is_empty() {
@@ -294,7 +294,7 @@ pub fn check(
                             token.span.clone(),
                             format!("unknown name `{word}` in the formula"),
                         )
-                        .expected(known.to_string())
+                        .expected(known())
                         .help(suggest(word)));
                     }
                     if next_is_open {

@@ -3,7 +3,8 @@
 //! condition, a diagnostic, and later rate laws and forces).
 //!
 //! A formula is checked by [`lint`] (every problem placed in its text), then
-//! parsed once by `exmex` into a flat expression. Its names are resolved at
+//! parsed once by `exmex` into a flat expression (each thread keeps the
+//! expressions it parsed, by text, for a scenario read again). Its names are resolved at
 //! parse time against a [`Namespace`]: `t`, the state variables by name and
 //! whatever else a model offers have slots in one values slice; the
 //! scenario's parameters are constants, folded in at parse time (so a model
@@ -20,6 +21,10 @@
 
 pub mod conditional;
 pub mod lint;
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::Arc;
 
 use conditional::Conditional;
 use exmex::prelude::*;
@@ -255,10 +260,11 @@ pub fn check_name(name: &str) -> Result<(), String> {
 #[derive(Debug, Clone)]
 pub struct Formula {
     text: String,
-    /// The flat expression (boxed: `exmex` keeps its nodes inline, some
-    /// 20 kB); `None` when the formula is a constant or a single name
-    /// (then `inputs` holds that name, if any).
-    expression: Option<Box<Expression>>,
+    /// The flat expression (shared: `exmex` keeps its nodes inline, some
+    /// 20 kB, and [`parse`] hands out the same one for the same text);
+    /// `None` when the formula is a constant or a single name (then
+    /// `inputs` holds that name, if any).
+    expression: Option<Arc<Expression>>,
     /// The value, when the formula reads no slot.
     constant: f64,
     /// For each variable of the expression (in `exmex`'s order), where its
@@ -306,12 +312,33 @@ fn placeholder(index: usize, length: usize, text: &str, namespace: &Namespace) -
     })
 }
 
-/// Parses `text` with `exmex`, straight into a box: out of line, so that
-/// the large expression never sits in the frame of the (recursive)
+/// Most parsed expressions [`parse`] keeps per thread.
+const PARSED_KEPT: usize = 256;
+
+thread_local! {
+    /// The expressions this thread has parsed, by text: a scenario read
+    /// again (a Monte Carlo sample) parses the same formulas, whose
+    /// parameters are bound after the parse, so it reuses them.
+    static PARSED: RefCell<HashMap<String, Arc<Expression>>> = RefCell::new(HashMap::new());
+}
+
+/// Parses `text` with `exmex` (or takes this thread's earlier parse of the
+/// same text), straight onto the heap: out of line, so that the large
+/// expression never sits in the frame of the (recursive)
 /// [`Formula::compile_nested`].
 #[inline(never)]
-fn parse(text: &str) -> Result<Box<Expression>, exmex::ExError> {
-    Expression::parse(text).map(Box::new)
+fn parse(text: &str) -> Result<Arc<Expression>, exmex::ExError> {
+    if let Some(found) = PARSED.with(|parsed| parsed.borrow().get(text).cloned()) {
+        return Ok(found);
+    }
+    let expression = Arc::new(Expression::parse(text)?);
+    PARSED.with(|parsed| {
+        let mut parsed = parsed.borrow_mut();
+        if parsed.len() < PARSED_KEPT {
+            parsed.insert(text.to_string(), Arc::clone(&expression));
+        }
+    });
+    Ok(expression)
 }
 
 impl Formula {
@@ -380,7 +407,7 @@ impl Formula {
             &rewritten,
             &|n| namespace.contains(n) || placeholder_of(n).is_some(),
             &suggest,
-            &namespace.describe(),
+            &|| namespace.describe(),
         )
         .map_err(|mut problem| {
             // A message may quote a placeholder: show the call instead.

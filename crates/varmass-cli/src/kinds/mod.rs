@@ -86,6 +86,15 @@ pub fn load_source(source: &Source) -> Result<Scenario> {
     scenario::read(source, KINDS)
 }
 
+/// Reads and checks a scenario from its parsed document (see
+/// [`scenario::read_document`]), of any kind in [`KINDS`].
+pub fn load_document(
+    source: &Source,
+    root: &toml::Spanned<toml::de::DeTable<'_>>,
+) -> Result<Scenario> {
+    scenario::read_document(source, root, KINDS)
+}
+
 /// Passes a solve's samples and events on to a [`RunObserver`], naming each
 /// event with `name_of(index)`.
 pub struct ForwardingObserver<'o, 'n, F: Fn(usize) -> &'n str> {

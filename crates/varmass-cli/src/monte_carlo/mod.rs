@@ -2,9 +2,9 @@
 //! values of the file's `[[dispersion]]` ([`crate::dispersion`]) from its
 //! own random stream (the library's
 //! [`SampleStream`](varmass::dispersion::SampleStream): seed and sample
-//! index), writes them into the file's text at their keys, reads the text
-//! again through the normal reader and runs it as `varmass run` does
-//! ([`sample`]). The samples run in parallel and reach the table in index
+//! index), puts them in place of the values at their keys in the file's
+//! document (parsed once), reads the document through the normal reader and
+//! runs it as `varmass run` does ([`sample`]). The samples run in parallel and reach the table in index
 //! order ([`runner`]); the table is streamed to `samples.csv` ([`table`])
 //! with the columns of the nominal run ([`columns`]), and the statistics
 //! go to `mc_summary.json` and the text summary ([`report`]).

@@ -1,61 +1,53 @@
-//! One sample: its values drawn, written into the scenario's text at their
-//! keys, the text read again by the normal reader (so every kind works, and
-//! a drawn value that the kind refuses is that sample's failure), run as
-//! `varmass run` runs it, and its outputs laid out in the table's columns.
+//! One sample: its values drawn, put in place of the values at their keys
+//! in the scenario's parsed document (each keeping the span of the value it
+//! replaces), the document read by the normal reader (so every kind works,
+//! and a drawn value that the kind refuses is that sample's failure, at its
+//! place in the user's file), run as `varmass run` runs it, and its outputs
+//! laid out in the table's columns.
+//!
+//! The file is parsed once for all samples ([`SampleContext::document`]);
+//! a drawn value is written as the TOML text of its number (or the
+//! choice's text) and parsed as a TOML value, so a sample reads exactly
+//! what `varmass run` reads of the file with that text written at the key.
 
 use std::ops::Range;
-use std::path::PathBuf;
+
+use toml::de::{DeTable, DeValue};
+use toml::Spanned;
 
 use crate::cli::Tolerances;
 use crate::commands::run_settings;
 use crate::dispersion::Plan;
 use crate::kinds;
-use crate::monte_carlo::columns::{outputs, Cell, Columns};
+use crate::monte_carlo::columns::{outputs, Cell, Columns, Output};
 use crate::progress::Progress;
 use crate::record::Recorder;
 use crate::source::Source;
 
-/// The scenario's text cut at the values the dispersion draws.
-#[derive(Debug, Clone)]
-pub struct Template {
-    /// The text between the drawn values: one more piece than `slots`.
-    pieces: Vec<String>,
-    /// Which entry fills each gap, in the order of the text.
-    slots: Vec<usize>,
+/// Puts `value` in place of the scalar of `table` (at any depth) whose span
+/// is `target`, keeping that span; false when there is none.
+fn replace<'a>(table: &mut DeTable<'a>, target: &Range<usize>, value: &DeValue<'a>) -> bool {
+    table
+        .iter_mut()
+        .any(|(_, item)| replace_in(item, target, value))
 }
 
-impl Template {
-    /// Cuts `text` at `targets` (entry `i`'s value at `targets[i]`; they do
-    /// not overlap).
-    pub fn new(text: &str, targets: &[Range<usize>]) -> Self {
-        let mut order: Vec<usize> = (0..targets.len()).collect();
-        order.sort_by_key(|&i| targets[i].start);
-        let mut pieces = Vec::with_capacity(order.len() + 1);
-        let mut at = 0;
-        for &i in &order {
-            pieces.push(text[at..targets[i].start].to_string());
-            at = targets[i].end;
+fn replace_in<'a>(
+    item: &mut Spanned<DeValue<'a>>,
+    target: &Range<usize>,
+    value: &DeValue<'a>,
+) -> bool {
+    let span = item.span();
+    match item.get_mut() {
+        DeValue::Table(table) => replace(table, target, value),
+        DeValue::Array(array) => array
+            .iter_mut()
+            .any(|element| replace_in(element, target, value)),
+        scalar if span == *target => {
+            *scalar = value.clone();
+            true
         }
-        pieces.push(text[at..].to_string());
-        Self {
-            pieces,
-            slots: order,
-        }
-    }
-
-    /// The text with entry i's value written as `values[i]`.
-    pub fn render(&self, values: &[String]) -> String {
-        let length = self.pieces.iter().map(String::len).sum::<usize>()
-            + values.iter().map(String::len).sum::<usize>();
-        let mut text = String::with_capacity(length);
-        for (piece, &slot) in self.pieces.iter().zip(&self.slots) {
-            text.push_str(piece);
-            text.push_str(&values[slot]);
-        }
-        if let Some(last) = self.pieces.last() {
-            text.push_str(last);
-        }
-        text
+        _ => false,
     }
 }
 
@@ -76,12 +68,12 @@ pub fn toml_number(value: f64) -> String {
 
 /// What a sample run needs, shared by every thread.
 #[derive(Debug)]
-pub struct SampleContext {
-    /// The scenario file's path (the reader resolves the files it names
-    /// from it).
-    pub path: PathBuf,
-    /// Its text, cut at the drawn values.
-    pub template: Template,
+pub struct SampleContext<'s> {
+    /// The scenario file (the reader resolves the files it names from its
+    /// path; every message points into it).
+    pub source: &'s Source,
+    /// Its parsed document, as written.
+    pub document: Spanned<DeTable<'s>>,
     /// The dispersion.
     pub plan: Plan,
     /// The seed.
@@ -107,7 +99,7 @@ pub struct SampleRow {
     pub unlisted: Vec<String>,
 }
 
-impl SampleContext {
+impl SampleContext<'_> {
     /// The values of sample `index` (one cell per entry) and their text in
     /// the file.
     pub fn draw(&self, index: u64) -> (Vec<Cell>, Vec<String>) {
@@ -142,9 +134,10 @@ impl SampleContext {
     /// Runs sample `index`.
     pub fn run(&self, index: u64) -> SampleRow {
         let (inputs, texts) = self.draw(index);
-        let text = self.template.render(&texts);
-        let empty = || vec![Cell::Empty; self.columns.len()];
-        match run_text(&self.path, text, self.tolerances) {
+        let outcome = self
+            .document_with(&texts)
+            .and_then(|document| run_document(self.source, &document, self.tolerances));
+        match outcome {
             Ok(outputs) => {
                 let (outputs, unlisted) = self.columns.place(outputs);
                 SampleRow {
@@ -159,28 +152,56 @@ impl SampleContext {
                 index,
                 inputs,
                 failure: Some(reason),
-                outputs: empty(),
+                outputs: vec![Cell::Empty; self.columns.len()],
                 unlisted: Vec::new(),
             },
         }
     }
+
+    /// The document with entry i's value written as `texts[i]` (TOML).
+    fn document_with<'t>(&'t self, texts: &'t [String]) -> Result<Spanned<DeTable<'t>>, Failure> {
+        let mut document: Spanned<DeTable<'t>> = self.document.clone();
+        for (entry, text) in self.plan.entries.iter().zip(texts) {
+            let value = DeValue::parse(text)
+                .map_err(|e| {
+                    format!(
+                        "bad input: `{}` drawn as `{text}`: {}",
+                        entry.key,
+                        e.message().trim()
+                    )
+                })?
+                .into_inner();
+            if !replace(document.get_mut(), &entry.target, &value) {
+                // Not reached: the entry's target is a value of the file.
+                return Err(format!(
+                    "internal error: no value of `{}` to replace",
+                    entry.key
+                ));
+            }
+        }
+        Ok(document)
+    }
 }
 
-/// Why a run of a scenario's text failed: bad input (its message, without
-/// the position, which is in the sample's text and not the user's file) or
-/// the solve's failure (its first line).
+/// Why a run of a sample failed: bad input (`bad input: file:line:column:
+/// message`, at its place in the user's file) or the solve's failure (its
+/// first line).
 pub type Failure = String;
 
-/// Reads `text` as the scenario at `path` and runs it as `varmass run`
-/// does (without output files); its outputs.
-pub fn run_text(
-    path: &std::path::Path,
-    text: String,
+/// Reads `document` (the parse of `source`, its values possibly replaced)
+/// as the scenario and runs it as `varmass run` does (without output
+/// files); its outputs.
+pub fn run_document(
+    source: &Source,
+    document: &Spanned<DeTable<'_>>,
     tolerances: Tolerances,
-) -> Result<Vec<crate::monte_carlo::columns::Output>, Failure> {
-    let source = Source::new(path, text);
-    let mut scenario = kinds::load_source(&source).map_err(|e| {
-        let mut reason = format!("bad input: {}", e.message);
+) -> Result<Vec<Output>, Failure> {
+    let mut scenario = kinds::load_document(source, document).map_err(|e| {
+        let mut reason = format!("bad input: {}", e.path);
+        if let Some(p) = e.position {
+            reason.push_str(&format!(":{}:{}", p.line, p.column));
+        }
+        reason.push_str(&format!(": {}", e.message));
         if let Some(expected) = &e.expected {
             reason.push_str(&format!(" (expected {expected})"));
         }

@@ -197,10 +197,20 @@ pub struct KindEntry {
 /// (the command line's table is [`crate::kinds::KINDS`]; this module does
 /// not depend on the kinds).
 pub fn read(source: &Source, kinds: &[KindEntry]) -> Result<Scenario> {
-    let root = reader::parse(source)?;
+    read_document(source, &reader::parse(source)?, kinds)
+}
+
+/// [`read`] of a document already parsed: `source`'s, or one whose values
+/// were changed in place, each keeping the span of the value it replaces
+/// (a Monte Carlo sample), so that every message points into `source`.
+pub fn read_document(
+    source: &Source,
+    root: &toml::Spanned<toml::de::DeTable<'_>>,
+    kinds: &[KindEntry],
+) -> Result<Scenario> {
     let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
     allowed.extend(kinds.iter().map(|k| k.name));
-    let top = Table::root(source, &root, &allowed)?;
+    let top = Table::root(source, root, &allowed)?;
 
     let scenario_node = top.get("scenario").ok_or_else(|| {
         source
