@@ -1,9 +1,12 @@
 //! The command-line grammar (clap, derive): `run`, `check`, `examples`,
-//! `bench`, `motor` and `mc`, each with an example in its `--help`.
+//! `bench`, `motor`, `mc` and `mc-merge`, each with an example in its `--help`.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+
+use crate::monte_carlo::shard::Shard;
+use crate::monte_carlo::stop_rule::StopRule;
 
 /// Simulate systems of variable mass (rockets, chains, ropes, raindrops)
 /// described in TOML scenario files.
@@ -50,9 +53,14 @@ pub enum Command {
     Motor(MotorArgs),
     /// Monte Carlo dispersion: run the scenario for samples of its [[dispersion]].
     #[command(
-        after_help = "Examples:\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000 --seed 7 --threads 2 --out mc-out\n\nEach [[dispersion]] entry of the file draws one of its values (`key`, a dotted path\nsuch as \"parameters.w\") from a distribution. Sample k draws from its own stream\n(ChaCha20 keyed by the seed, stream k), so a seed gives the same table on any number\nof threads. With --out DIR, the folder gets samples.csv (one row per sample: values\ndrawn, failure, events, final state) and mc_summary.json (mean, sd, standard error,\npercentiles 1/5/50/95/99 of every output). A first Ctrl-C keeps the samples done\n(exit code 130)."
+        after_help = "Examples:\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000 --seed 7 --threads 2 --out mc-out\n\nEach [[dispersion]] entry of the file draws one of its values (`key`, a dotted path\nsuch as \"parameters.w\") from a distribution. Sample k draws from its own stream\n(ChaCha20 keyed by the seed, stream k), so a seed gives the same table on any number\nof threads. With --out DIR, the folder gets samples.csv (one row per sample: values\ndrawn, failure, events, final state) and mc_summary.json (mean, sd, standard error,\npercentiles 1/5/50/95/99 of every output). A first Ctrl-C keeps the samples done\n(exit code 130).\n\n--shard K/N runs the K-th of N contiguous blocks of the sample indices (samples\nfloor((K-1)S/N) to floor(KS/N)-1 of S), for N machines; `varmass mc-merge` joins the\nfolders into the single run's. --until-sem OUTPUT=TARGET stops once the standard error\nof OUTPUT's mean (a name of mc_summary.json's outputs) is below TARGET, checked after\nevery 100 samples in index order; --samples is then the most."
     )]
     Mc(McArgs),
+    /// Join the folders of `varmass mc --shard K/N` into the single run's output.
+    #[command(
+        after_help = "Example:\n  varmass mc s.toml --samples 30000 --shard 1/3 --out part1   (and 2/3, 3/3)\n  varmass mc-merge part1 part2 part3 --out merged\n\nThe merged samples.csv and mc_summary.json are byte for byte those of\n`varmass mc s.toml --samples 30000 --out merged`. The shards must be of one run (same\nversion, scenario file, seed, sample count, tolerances), each given once, all\nthere and complete: anything else is bad input (exit code 2) naming the folder."
+    )]
+    McMerge(McMergeArgs),
 }
 
 /// Arguments of `mc`.
@@ -75,9 +83,29 @@ pub struct McArgs {
     /// Print the summary as JSON on stdout instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Run only the K-th of N contiguous blocks of the samples (needs --out).
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse, requires = "out")]
+    pub shard: Option<Shard>,
+    /// Stop once the standard error of OUTPUT's mean is below TARGET (checked every 100 samples).
+    #[arg(long, value_name = "OUTPUT=TARGET", value_parser = StopRule::parse, conflicts_with = "shard")]
+    pub until_sem: Option<StopRule>,
     /// Tolerance overrides.
     #[command(flatten)]
     pub tolerances: Tolerances,
+}
+
+/// Arguments of `mc-merge`.
+#[derive(Debug, Args)]
+pub struct McMergeArgs {
+    /// The shards' folders (`varmass mc --shard K/N --out DIR`), in any order.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Write the merged samples.csv and mc_summary.json into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of `motor`.

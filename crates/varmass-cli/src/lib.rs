@@ -78,6 +78,7 @@ where
         cli::Command::Bench(args) => commands::bench::bench(args),
         cli::Command::Motor(args) => commands::motor::motor(args),
         cli::Command::Mc(args) => commands::mc::mc(args),
+        cli::Command::McMerge(args) => commands::mc_merge::mc_merge(args),
     };
     match result {
         Ok(()) => ExitCode::from(error::EXIT_SUCCESS),

@@ -1,6 +1,9 @@
 //! `varmass mc FILE --samples N [--seed S] [--threads T] [--out DIR]
-//! [--json]`: Monte Carlo dispersion of a scenario by its `[[dispersion]]`
-//! section (see [`crate::monte_carlo`]).
+//! [--shard K/N] [--until-sem OUTPUT=TARGET] [--json]`: Monte Carlo
+//! dispersion of a scenario by its `[[dispersion]]` section (see
+//! [`crate::monte_carlo`]; `--shard` runs one block of the samples,
+//! [`shard`](crate::monte_carlo::shard), `--until-sem` stops early,
+//! [`stop_rule`](crate::monte_carlo::stop_rule)).
 //!
 //! The file is checked first, `[[dispersion]]` included (bad input: exit
 //! 2, at its place, before anything is written), then run once as written
@@ -21,9 +24,11 @@ use crate::dispersion;
 use crate::error::InputError;
 use crate::kinds;
 use crate::monte_carlo::columns::{with_events, Columns};
-use crate::monte_carlo::report::{self, RunFacts, Tally};
-use crate::monte_carlo::runner;
+use crate::monte_carlo::report::{self, InputColumn, RunFacts, Tally};
+use crate::monte_carlo::runner::{self, Flow};
 use crate::monte_carlo::sample::{run_document, SampleContext};
+use crate::monte_carlo::shard::fingerprint;
+use crate::monte_carlo::stop_rule::StopCheck;
 use crate::monte_carlo::table::{TableWriter, SAMPLES_FILE};
 use crate::output::interrupt;
 use crate::output::Staging;
@@ -87,12 +92,63 @@ pub fn read_plan(source: &Source) -> Result<dispersion::Plan, InputError> {
     })
 }
 
+/// The column of the output that `--until-sem` names: a numeric output of
+/// the nominal run, else bad input with the nearest name.
+fn stop_column(args: &McArgs, context: &SampleContext<'_>) -> Result<usize> {
+    let Some(rule) = &args.until_sem else {
+        return Ok(0);
+    };
+    let numeric = || {
+        context
+            .columns
+            .list
+            .iter()
+            .zip(&context.columns.numeric)
+            .filter(|(_, &numeric)| numeric)
+            .map(|((name, _), _)| name.as_str())
+    };
+    context
+        .columns
+        .list
+        .iter()
+        .zip(&context.columns.numeric)
+        .position(|((name, _), &numeric)| numeric && *name == rule.output)
+        .ok_or_else(|| {
+            InputError::without_position(
+                &args.file,
+                format!(
+                    "--until-sem {}={}: the scenario has no numeric output `{}`",
+                    rule.output,
+                    crate::number::format_number(rule.target),
+                    rule.output
+                ),
+            )
+            .expected("an output of mc_summary.json's `outputs`, such as `final.t`")
+            .maybe_help(crate::error::did_you_mean(&rule.output, numeric()))
+            .into()
+        })
+}
+
 /// Runs the Monte Carlo dispersion asked for by `args`.
 pub fn mc(args: &McArgs) -> Result<()> {
     let started = Instant::now();
     let source = Source::read(&args.file)?;
     let scenario = kinds::load_source(&source)?;
     let plan = read_plan(&source)?;
+    let range = match args.shard {
+        Some(shard) if shard.count > args.samples => {
+            return Err(InputError::without_position(
+                &args.file,
+                format!(
+                    "--shard {}/{}: more shards than the {} samples",
+                    shard.index, shard.count, args.samples
+                ),
+            )
+            .into())
+        }
+        Some(shard) => shard.range(args.samples),
+        None => 0..args.samples,
+    };
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
     let document = reader::parse(&source)?;
     let nominal = run_document(&source, &document, args.tolerances).map_err(|reason| {
@@ -122,21 +178,31 @@ pub fn mc(args: &McArgs) -> Result<()> {
         }
         None => None,
     };
-    let mut tally = Tally::new(&context.plan.entries, &context.columns, nominal_cells);
+    let mut stop = match &args.until_sem {
+        Some(rule) => Some(StopCheck::new(rule.clone(), stop_column(args, &context)?)),
+        None => None,
+    };
+    let inputs = InputColumn::of(&context.plan.entries);
+    let mut tally = Tally::new(&inputs, &context.columns, nominal_cells);
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
-    let mut progress = SampleProgress::for_terminal(args.samples);
+    let mut progress = SampleProgress::for_terminal(range.end - range.start);
     interrupt::keep_finished();
-    let interrupted = runner::run(&context, 0..args.samples, threads, |row| {
+    let ending = runner::run(&context, range.clone(), threads, |row| {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
         }
         tally.add(&row);
         progress.update(tally.completed);
-        Ok(())
+        let reached = stop
+            .as_mut()
+            .is_some_and(|check| check.reached(&row, tally.completed));
+        Ok(if reached { Flow::Stop } else { Flow::Continue })
     })?;
     progress.finish();
+    let interrupted = ending.interrupted;
+    let numeric_inputs: Vec<bool> = inputs.iter().map(|i| i.numeric).collect();
     let facts = RunFacts {
         scenario: scenario.name.clone(),
         scenario_kind: scenario.simulation.kind().to_string(),
@@ -144,8 +210,21 @@ pub fn mc(args: &McArgs) -> Result<()> {
         seed: args.seed,
         samples: args.samples,
         interrupted,
+        first: range.start,
+        planned: range.end - range.start,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        scenario_hash: fingerprint(&source.text),
+        tolerance_overrides: (args.tolerances.rtol, args.tolerances.atol),
+        stop_rule: stop.as_ref().map(StopCheck::facts),
+        shard: args
+            .shard
+            .map(|shard| shard.facts(&range, &numeric_inputs, tally.unlisted())),
+        notes: stop
+            .iter()
+            .map(|check| check.note(tally.completed))
+            .collect(),
     };
-    let summary = tally.summary(&facts, &context.plan.entries, &context.columns);
+    let summary = tally.summary(&facts, &inputs, &context.columns);
     let json = serde_json::to_string_pretty(&summary.json)? + "\n";
     if let (Some(staging), Some(table)) = (staging, table) {
         table.finish().context("cannot write samples.csv")?;

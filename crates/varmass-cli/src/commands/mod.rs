@@ -1,10 +1,12 @@
-//! The commands: `run`, `check`, `examples`, `bench`, `motor` and `mc`. Each returns
+//! The commands: `run`, `check`, `examples`, `bench`, `motor`, `mc` and
+//! `mc-merge`. Each returns
 //! `anyhow::Result`; `main` turns the error into its exit code.
 
 pub mod bench;
 pub mod check;
 pub mod examples;
 pub mod mc;
+pub mod mc_merge;
 pub mod motor;
 pub mod run;
 

@@ -27,6 +27,34 @@ pub const KIND: &str = "monte_carlo";
 /// Most failures the summary lists one by one (all are counted).
 pub const LISTED_FAILURES: usize = 1000;
 
+/// One input column: the entry that draws it, as the summary shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputColumn {
+    /// The entry's key.
+    pub key: String,
+    /// Its distribution's name.
+    pub distribution: String,
+    /// Its parameters in words.
+    pub parameters: String,
+    /// Whether its values are numbers.
+    pub numeric: bool,
+}
+
+impl InputColumn {
+    /// The input columns of `entries`.
+    pub fn of(entries: &[Entry]) -> Vec<Self> {
+        entries
+            .iter()
+            .map(|e| Self {
+                key: e.key.clone(),
+                distribution: e.distribution.to_string(),
+                parameters: e.parameters.clone(),
+                numeric: e.numeric,
+            })
+            .collect()
+    }
+}
+
 /// Gathers the rows, in index order.
 #[derive(Debug)]
 pub struct Tally {
@@ -47,10 +75,10 @@ pub struct Tally {
 }
 
 impl Tally {
-    /// A tally for `entries` and `columns`, beside the nominal run's cells.
-    pub fn new(entries: &[Entry], columns: &Columns, nominal: Vec<Cell>) -> Self {
+    /// A tally for `inputs` and `columns`, beside the nominal run's cells.
+    pub fn new(inputs: &[InputColumn], columns: &Columns, nominal: Vec<Cell>) -> Self {
         Self {
-            inputs: vec![Vec::new(); entries.len()],
+            inputs: vec![Vec::new(); inputs.len()],
             outputs: vec![Vec::new(); columns.len()],
             nominal,
             completed: 0,
@@ -78,15 +106,32 @@ impl Tally {
             values.push(cell.number());
         }
         if !row.unlisted.is_empty() {
-            self.unlisted_samples += 1;
-            for name in &row.unlisted {
-                if self.unlisted_names.len() < 5 && !self.unlisted_names.contains(name) {
-                    self.unlisted_names.push(name.clone());
-                }
+            self.add_unlisted(1, &row.unlisted);
+        }
+    }
+
+    /// Counts `samples` more samples with outputs that have no column,
+    /// `names` among them (in index order).
+    pub fn add_unlisted(&mut self, samples: u64, names: &[String]) {
+        self.unlisted_samples += samples;
+        for name in names {
+            if self.unlisted_names.len() < LISTED_UNLISTED && !self.unlisted_names.contains(name) {
+                self.unlisted_names.push(name.clone());
             }
         }
     }
+
+    /// The samples with outputs that have no column, and the first
+    /// [`LISTED_UNLISTED`] such names.
+    pub fn unlisted(&self) -> (u64, &[String]) {
+        (self.unlisted_samples, &self.unlisted_names)
+    }
 }
+
+/// Most names of outputs without a column that the summary lists (the
+/// first ones in index order; a merge of shards keeps the same ones, since
+/// each shard keeps its first as many).
+pub const LISTED_UNLISTED: usize = 5;
 
 /// What the summary says of the run around its statistics.
 #[derive(Debug, Clone)]
@@ -103,6 +148,22 @@ pub struct RunFacts {
     pub samples: u64,
     /// Whether the run was interrupted before all were done.
     pub interrupted: bool,
+    /// The first sample's index (0, or a shard's first).
+    pub first: u64,
+    /// Samples this run was to run (`samples`, or a shard's part).
+    pub planned: u64,
+    /// The version of varmass that ran it.
+    pub version: String,
+    /// The hash of the scenario file's text ([`crate::monte_carlo::shard::fingerprint`]).
+    pub scenario_hash: String,
+    /// The command line's `--rtol` and `--atol`, if given.
+    pub tolerance_overrides: (Option<f64>, Option<f64>),
+    /// The stop rule and how it ended, if there was one.
+    pub stop_rule: Option<Value>,
+    /// The shard (its place and what a merge needs), for `--shard`.
+    pub shard: Option<Value>,
+    /// Notes beside those of the tally.
+    pub notes: Vec<String>,
 }
 
 fn number(v: f64) -> Value {
@@ -137,7 +198,12 @@ type Line = (String, String, Option<Statistics>);
 
 impl Tally {
     /// The summary of the run.
-    pub fn summary(&self, facts: &RunFacts, entries: &[Entry], columns: &Columns) -> McSummary {
+    pub fn summary(
+        &self,
+        facts: &RunFacts,
+        entries: &[InputColumn],
+        columns: &Columns,
+    ) -> McSummary {
         let mut inputs = Vec::new();
         let mut lines_in: Vec<Line> = Vec::new();
         for (entry, values) in entries.iter().zip(&self.inputs) {
@@ -197,12 +263,14 @@ impl Tally {
         }
         if facts.interrupted {
             notes.push(format!(
-                "interrupted: {} of {} samples ran (samples 0 to {}), and are kept",
+                "interrupted: {} of {} samples ran (samples {} to {}), and are kept",
                 self.completed,
-                facts.samples,
-                self.completed.saturating_sub(1)
+                facts.planned,
+                facts.first,
+                (facts.first + self.completed).saturating_sub(1)
             ));
         }
+        notes.extend(facts.notes.iter().cloned());
         let json = json!({
             "kind": KIND,
             "scenario": facts.scenario,
@@ -210,6 +278,12 @@ impl Tally {
             "file": facts.file,
             "seed": facts.seed,
             "samples": facts.samples,
+            "varmass_version": facts.version,
+            "scenario_hash": facts.scenario_hash,
+            "tolerance_overrides": {
+                "rtol": facts.tolerance_overrides.0,
+                "atol": facts.tolerance_overrides.1,
+            },
             "completed": self.completed,
             "succeeded": self.completed - self.failed,
             "failed": self.failed,
@@ -221,6 +295,15 @@ impl Tally {
             "failures": self.failures.iter().map(|(k, r)| json!({"sample": k, "reason": r})).collect::<Vec<_>>(),
             "notes": notes,
         });
+        let mut json = json;
+        if let Value::Object(map) = &mut json {
+            if let Some(rule) = &facts.stop_rule {
+                map.insert("stop_rule".into(), rule.clone());
+            }
+            if let Some(shard) = &facts.shard {
+                map.insert("shard".into(), shard.clone());
+            }
+        }
         let mut text = format!(
             "monte carlo: \"{}\" ({}), seed {}: {} samples, {} succeeded, {} failed\n",
             facts.scenario,

@@ -1,12 +1,16 @@
 //! The samples solved in parallel: a rayon pool of `--threads` threads
-//! claims sample indices in increasing order from a shared counter, and the
-//! calling thread receives the finished rows and hands them on in index
-//! order (a reorder buffer holds the few that finish early), so the table is
-//! streamed in order with memory bounded by the rows in flight.
+//! claims blocks of [`BLOCK`] sample indices in increasing order from a
+//! shared counter, and the calling thread receives the finished blocks and
+//! hands the rows on in index order (a reorder buffer holds the few that
+//! finish early), so the table is streamed in order with memory bounded by
+//! the rows in flight. Sending rows by block spares the calling thread a
+//! wake-up per sample.
 //!
-//! An interruption (see [`interrupt::keep_finished`]) stops the claiming:
-//! the samples under way finish, and since indices were claimed in order,
-//! the rows delivered are exactly samples `start..start + n` for some n.
+//! The receiver of the rows may stop the run ([`Flow::Stop`], the stop rule
+//! of `--until-sem`): no row after that one is handed on. An interruption
+//! (see [`interrupt::keep_finished`]) stops the claiming: the samples under
+//! way finish, and the rows handed on are exactly samples `start..start +
+//! n` for some n, whatever the threads did.
 
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -20,16 +24,38 @@ use crate::monte_carlo::columns::Cell;
 use crate::monte_carlo::sample::{SampleContext, SampleRow};
 use crate::output::interrupt;
 
+/// Samples a thread claims at a time.
+pub const BLOCK: u64 = 8;
+
+/// What the receiver of a row wants next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// The next row.
+    Continue,
+    /// No more rows: the run is over.
+    Stop,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Ending {
+    /// Rows handed on.
+    pub delivered: u64,
+    /// Whether an interruption stopped the run before the range was done.
+    pub interrupted: bool,
+    /// Whether the receiver stopped it.
+    pub stopped: bool,
+}
+
 /// Runs samples `range` of `context` on `threads` threads, passing each
-/// row to `deliver` in index order. Returns whether an interruption stopped
-/// the run early. An error of `deliver` (a full disk) stops the run and is
-/// returned.
+/// row to `deliver` in index order until it says [`Flow::Stop`]. An error
+/// of `deliver` (a full disk) stops the run and is returned.
 pub fn run(
-    context: &SampleContext,
+    context: &SampleContext<'_>,
     range: Range<u64>,
     threads: usize,
-    mut deliver: impl FnMut(SampleRow) -> Result<()>,
-) -> Result<bool> {
+    mut deliver: impl FnMut(SampleRow) -> Result<Flow>,
+) -> Result<Ending> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("varmass-mc-{i}"))
@@ -37,48 +63,70 @@ pub fn run(
         .context("cannot start the threads")?;
     let next = AtomicU64::new(range.start);
     let stop = AtomicBool::new(false);
-    let (sender, receiver) = mpsc::channel::<SampleRow>();
+    let (sender, receiver) = mpsc::channel::<Vec<SampleRow>>();
     let mut outcome: Result<()> = Ok(());
     let mut expected = range.start;
+    let mut stopped = false;
     pool.in_place_scope(|scope| {
         for _ in 0..threads {
             let sender = sender.clone();
             let (next, stop, end) = (&next, &stop, range.end);
             scope.spawn(move |_| loop {
-                if stop.load(Ordering::Relaxed) || interrupt::requested() {
+                let first = next.fetch_add(BLOCK, Ordering::Relaxed);
+                if first >= end {
                     break;
                 }
-                let index = next.fetch_add(1, Ordering::Relaxed);
-                if index >= end {
-                    break;
+                let mut rows = Vec::with_capacity(BLOCK as usize);
+                for index in first..(first + BLOCK).min(end) {
+                    if stop.load(Ordering::Relaxed) || interrupt::requested() {
+                        break;
+                    }
+                    rows.push(
+                        catch_unwind(AssertUnwindSafe(|| context.run(index)))
+                            .unwrap_or_else(|_| panicked(context, index)),
+                    );
                 }
-                let row = catch_unwind(AssertUnwindSafe(|| context.run(index)))
-                    .unwrap_or_else(|_| panicked(context, index));
-                if sender.send(row).is_err() {
+                let short = rows.len() < ((first + BLOCK).min(end) - first) as usize;
+                if sender.send(rows).is_err() || short {
                     break;
                 }
             });
         }
         drop(sender);
         let mut pending: BTreeMap<u64, SampleRow> = BTreeMap::new();
-        'rows: for row in receiver {
-            pending.insert(row.index, row);
+        'rows: for rows in receiver {
+            for row in rows {
+                pending.insert(row.index, row);
+            }
             while let Some(row) = pending.remove(&expected) {
-                if let Err(e) = deliver(row) {
-                    stop.store(true, Ordering::Relaxed);
-                    outcome = Err(e);
-                    break 'rows;
-                }
                 expected += 1;
+                match deliver(row) {
+                    Ok(Flow::Continue) => {}
+                    Ok(Flow::Stop) => {
+                        stopped = true;
+                        stop.store(true, Ordering::Relaxed);
+                        break 'rows;
+                    }
+                    Err(e) => {
+                        stop.store(true, Ordering::Relaxed);
+                        outcome = Err(e);
+                        break 'rows;
+                    }
+                }
             }
         }
     });
     outcome?;
-    Ok(expected < range.end)
+    let delivered = expected - range.start;
+    Ok(Ending {
+        delivered,
+        interrupted: !stopped && expected < range.end,
+        stopped,
+    })
 }
 
 /// The row of a sample whose run panicked (a bug): recorded as its failure.
-fn panicked(context: &SampleContext, index: u64) -> SampleRow {
+fn panicked(context: &SampleContext<'_>, index: u64) -> SampleRow {
     SampleRow {
         index,
         inputs: context.draw(index).0,
