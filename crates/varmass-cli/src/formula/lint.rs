@@ -463,7 +463,7 @@ mod tests {
             text,
             &|n| ["x", "v", "k", "t", "t_burn"].contains(&n),
             &|_| None,
-            "t, x, v, k",
+            &|| "t, x, v, k".to_string(),
         )
     }
 

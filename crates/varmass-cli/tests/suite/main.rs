@@ -31,6 +31,7 @@ mod input_gaps;
 mod interrupted_runs;
 mod launch_rail_scenarios;
 mod mc_dispersion;
+mod mc_shards_and_stop_rule;
 mod measured_flights;
 mod message_wording;
 mod model_bridge;
