@@ -193,7 +193,7 @@ pub fn mc(args: &McArgs) -> Result<()> {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
         }
-        tally.add(&row);
+        tally.add(&row)?;
         progress.update(tally.completed);
         let reached = stop
             .as_mut()
@@ -224,7 +224,7 @@ pub fn mc(args: &McArgs) -> Result<()> {
             .map(|check| check.note(tally.completed))
             .collect(),
     };
-    let summary = tally.summary(&facts, &inputs, &context.columns);
+    let summary = tally.summary(&facts, &inputs, &context.columns)?;
     let json = serde_json::to_string_pretty(&summary.json)? + "\n";
     if let (Some(staging), Some(table)) = (staging, table) {
         table.finish().context("cannot write samples.csv")?;

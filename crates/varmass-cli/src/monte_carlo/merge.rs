@@ -365,7 +365,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
                 w.write_all(raw.as_bytes())
                     .context("cannot write samples.csv")?;
             }
-            tally.add(&row);
+            tally.add(&row)?;
             expected += 1;
         }
         if expected != shard.end {
@@ -394,7 +394,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
         let file = w.into_inner().context("cannot write samples.csv")?;
         file.sync_all().context("cannot write samples.csv")?;
     }
-    let Some((columns, tally)) = table else {
+    let Some((columns, mut tally)) = table else {
         unreachable!("there is at least one shard");
     };
     let text = |key: &str| head[key].as_str().unwrap_or("").to_string();
@@ -416,5 +416,5 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
         shard: None,
         notes: Vec::new(),
     };
-    Ok(tally.summary(&facts, &inputs, &columns))
+    tally.summary(&facts, &inputs, &columns)
 }

@@ -7,11 +7,14 @@
 //! runs it as `varmass run` does ([`sample`]). The samples run in parallel and reach the table in index
 //! order ([`runner`]); the table is streamed to `samples.csv` ([`table`])
 //! with the columns of the nominal run ([`columns`]), and the statistics
-//! go to `mc_summary.json` and the text summary ([`report`]). A run may be
+//! go to `mc_summary.json` and the text summary ([`report`]; the values
+//! wait for them in a [`column_store`], which goes to temporary files past
+//! a quarter of a million values). A run may be
 //! one block of the samples ([`shard`]), joined with the others by
 //! `varmass mc-merge` ([`merge`]), and may stop once an output's standard
 //! error is small enough ([`stop_rule`]).
 
+pub mod column_store;
 pub mod columns;
 pub mod merge;
 pub mod report;

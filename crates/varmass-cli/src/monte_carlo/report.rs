@@ -10,10 +10,12 @@
 //! depends on the thread count or the timing, so the same seed gives the
 //! same file.
 
+use anyhow::{Context as _, Result};
 use serde_json::{json, Map, Value};
 use varmass::dispersion::{Statistics, PERCENTILES};
 
 use crate::dispersion::Entry;
+use crate::monte_carlo::column_store::ColumnStore;
 use crate::monte_carlo::columns::{Cell, Columns};
 use crate::monte_carlo::sample::SampleRow;
 use crate::number::format_rounded;
@@ -23,6 +25,9 @@ pub const SUMMARY_FILE: &str = "mc_summary.json";
 
 /// The value of `kind` in `mc_summary.json`.
 pub const KIND: &str = "monte_carlo";
+
+/// What failed when the values' temporary files did.
+const SPILL: &str = "cannot keep the samples' values in a temporary file";
 
 /// Most failures the summary lists one by one (all are counted).
 pub const LISTED_FAILURES: usize = 1000;
@@ -58,10 +63,11 @@ impl InputColumn {
 /// Gathers the rows, in index order.
 #[derive(Debug)]
 pub struct Tally {
-    /// Each numeric input's values, by sample.
-    inputs: Vec<Vec<f64>>,
-    /// Each numeric output's values over the samples that succeeded.
-    outputs: Vec<Vec<f64>>,
+    /// Each input's values, by sample (columns `0..inputs`), then each
+    /// output's over the samples that succeeded.
+    values: ColumnStore,
+    /// Number of inputs.
+    inputs: usize,
     /// The nominal run's outputs.
     nominal: Vec<Cell>,
     /// Samples run.
@@ -78,8 +84,8 @@ impl Tally {
     /// A tally for `inputs` and `columns`, beside the nominal run's cells.
     pub fn new(inputs: &[InputColumn], columns: &Columns, nominal: Vec<Cell>) -> Self {
         Self {
-            inputs: vec![Vec::new(); inputs.len()],
-            outputs: vec![Vec::new(); columns.len()],
+            values: ColumnStore::new(inputs.len() + columns.len()),
+            inputs: inputs.len(),
             nominal,
             completed: 0,
             failed: 0,
@@ -89,25 +95,36 @@ impl Tally {
         }
     }
 
-    /// Adds the next row (rows come in index order).
-    pub fn add(&mut self, row: &SampleRow) {
+    /// Adds the next row (rows come in index order); an error is that of
+    /// the values' temporary files.
+    pub fn add(&mut self, row: &SampleRow) -> Result<()> {
         self.completed += 1;
-        for (values, cell) in self.inputs.iter_mut().zip(&row.inputs) {
-            values.push(cell.number());
+        // NaN (an empty cell, a text) is left out, as the statistics leave it.
+        for (column, cell) in row.inputs.iter().enumerate() {
+            let value = cell.number();
+            if !value.is_nan() {
+                self.values.push(column, value).context(SPILL)?;
+            }
         }
         if let Some(reason) = &row.failure {
             self.failed += 1;
             if self.failures.len() < LISTED_FAILURES {
                 self.failures.push((row.index, reason.clone()));
             }
-            return;
+            return Ok(());
         }
-        for (values, cell) in self.outputs.iter_mut().zip(&row.outputs) {
-            values.push(cell.number());
+        for (column, cell) in row.outputs.iter().enumerate() {
+            let value = cell.number();
+            if !value.is_nan() {
+                self.values
+                    .push(self.inputs + column, value)
+                    .context(SPILL)?;
+            }
         }
         if !row.unlisted.is_empty() {
             self.add_unlisted(1, &row.unlisted);
         }
+        Ok(())
     }
 
     /// Counts `samples` more samples with outputs that have no column,
@@ -199,16 +216,16 @@ type Line = (String, String, Option<Statistics>);
 impl Tally {
     /// The summary of the run.
     pub fn summary(
-        &self,
+        &mut self,
         facts: &RunFacts,
         entries: &[InputColumn],
         columns: &Columns,
-    ) -> McSummary {
+    ) -> Result<McSummary> {
         let mut inputs = Vec::new();
         let mut lines_in: Vec<Line> = Vec::new();
-        for (entry, values) in entries.iter().zip(&self.inputs) {
+        for (column, entry) in entries.iter().enumerate() {
             let stats = if entry.numeric {
-                Statistics::of(values)
+                Statistics::of(&self.values.values(column).context(SPILL)?)
             } else {
                 None
             };
@@ -235,7 +252,7 @@ impl Tally {
             if !columns.numeric[i] {
                 continue;
             }
-            let stats = Statistics::of(&self.outputs[i]);
+            let stats = Statistics::of(&self.values.values(self.inputs + i).context(SPILL)?);
             let mut item = Map::new();
             item.insert("unit".into(), json!(unit));
             item.insert(
@@ -327,7 +344,7 @@ impl Tally {
         for note in &notes {
             text.push_str(&format!("note: {note}\n"));
         }
-        McSummary { json, text }
+        Ok(McSummary { json, text })
     }
 }
 
