@@ -302,101 +302,118 @@ fn row_of(cells: &[String], inputs: &[InputColumn], columns: &Columns) -> Option
     Some(row)
 }
 
+/// The table of `shard`: its reader past the header, the header's cells
+/// and its text.
+fn open_table(shard: &ShardDir) -> Result<(BufReader<File>, Vec<String>, String)> {
+    let path = shard.dir.join(SAMPLES_FILE);
+    let file = File::open(&path)
+        .map_err(|e| bad(&shard.dir, format!("cannot read {SAMPLES_FILE}: {e}")))?;
+    let mut reader = BufReader::with_capacity(1 << 16, file);
+    let mut raw = String::new();
+    let labels = read_record(&mut reader, &mut raw)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .ok_or_else(|| bad(&shard.dir, format!("{SAMPLES_FILE} is empty")))?;
+    Ok((reader, labels, raw))
+}
+
+/// Copies the rows of `shard`'s table (samples `*next..shard.end`) to
+/// `writer` and adds them to `tally`.
+fn copy_rows(
+    shard: &ShardDir,
+    mut reader: BufReader<File>,
+    (inputs, columns): (&[InputColumn], &Columns),
+    next: &mut u64,
+    writer: &mut Option<BufWriter<File>>,
+    tally: &mut Tally,
+) -> Result<()> {
+    let mut raw = String::new();
+    while let Some(cells) = read_record(&mut reader, &mut raw)
+        .with_context(|| format!("cannot read {}", shard.dir.join(SAMPLES_FILE).display()))?
+    {
+        let expected = *next;
+        let row = row_of(&cells, inputs, columns)
+            .filter(|row| row.index == expected && expected < shard.end)
+            .ok_or_else(|| {
+                bad(
+                    &shard.dir,
+                    format!("{SAMPLES_FILE}: the row after sample {} is not sample {expected} of this table", expected.saturating_sub(1)),
+                )
+            })?;
+        if let Some(w) = writer {
+            w.write_all(raw.as_bytes())
+                .context("cannot write samples.csv")?;
+        }
+        tally.add(&row)?;
+        *next += 1;
+    }
+    if *next != shard.end {
+        return Err(bad(
+            &shard.dir,
+            format!("{SAMPLES_FILE} ends at sample {next}, before {}", shard.end),
+        ));
+    }
+    let names: Vec<String> = shard.summary["shard"]["unlisted_names"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    let samples = shard.summary["shard"]["unlisted_samples"]
+        .as_u64()
+        .unwrap_or(0);
+    tally.add_unlisted(samples, &names);
+    Ok(())
+}
+
 /// Merges the shards in `dirs`; with `out`, writes the joined table there
 /// (the caller's staged folder). The summary of the single run.
 pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
     let shards = read_shards(dirs)?;
     let head = &shards[0].summary;
     let inputs = input_columns(head);
+    let (_, labels, header) = open_table(&shards[0])?;
+    let (columns, nominal) = output_columns(labels.get(2 + inputs.len()..).unwrap_or(&[]), head);
+    let mut tally = Tally::new(&inputs, &columns, nominal);
     let mut writer = match out {
         Some(folder) => {
             let path = folder.join(SAMPLES_FILE);
             let file =
                 File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
-            Some(BufWriter::with_capacity(1 << 16, file))
+            let mut writer = BufWriter::with_capacity(1 << 16, file);
+            writer
+                .write_all(header.as_bytes())
+                .context("cannot write samples.csv")?;
+            Some(writer)
         }
         None => None,
     };
-    let mut header: Option<String> = None;
-    let mut table: Option<(Columns, Tally)> = None;
-    let mut raw = String::new();
-    let mut expected = 0u64;
+    let mut next = 0u64;
     for shard in &shards {
-        let path = shard.dir.join(SAMPLES_FILE);
-        let file = File::open(&path)
-            .map_err(|e| bad(&shard.dir, format!("cannot read {SAMPLES_FILE}: {e}")))?;
-        let mut reader = BufReader::with_capacity(1 << 16, file);
-        let labels = read_record(&mut reader, &mut raw)
-            .with_context(|| format!("cannot read {}", path.display()))?
-            .ok_or_else(|| bad(&shard.dir, format!("{SAMPLES_FILE} is empty")))?;
-        match &header {
-            Some(first) if *first != raw => {
-                return Err(bad(
-                    &shard.dir,
-                    format!(
-                        "{SAMPLES_FILE} has other columns than {}'s",
-                        shards[0].dir.display()
-                    ),
-                ));
-            }
-            Some(_) => {}
-            None => {
-                header = Some(raw.clone());
-                if let Some(w) = &mut writer {
-                    w.write_all(raw.as_bytes())
-                        .context("cannot write samples.csv")?;
-                }
-                let (columns, nominal) =
-                    output_columns(labels.get(2 + inputs.len()..).unwrap_or(&[]), head);
-                let tally = Tally::new(&inputs, &columns, nominal);
-                table = Some((columns, tally));
-            }
-        }
-        let Some((columns, tally)) = &mut table else {
-            unreachable!("the first shard sets the columns");
-        };
-        while let Some(cells) = read_record(&mut reader, &mut raw)
-            .with_context(|| format!("cannot read {}", path.display()))?
-        {
-            let row = row_of(&cells, &inputs, columns)
-                .filter(|row| row.index == expected && expected < shard.end)
-                .ok_or_else(|| bad(&shard.dir, format!("{SAMPLES_FILE}: the row after sample {} is not sample {expected} of this table", expected.saturating_sub(1))))?;
-            if let Some(w) = &mut writer {
-                w.write_all(raw.as_bytes())
-                    .context("cannot write samples.csv")?;
-            }
-            tally.add(&row)?;
-            expected += 1;
-        }
-        if expected != shard.end {
+        let (reader, _, own) = open_table(shard)?;
+        if own != header {
             return Err(bad(
                 &shard.dir,
                 format!(
-                    "{SAMPLES_FILE} ends at sample {expected}, before {}",
-                    shard.end
+                    "{SAMPLES_FILE} has other columns than {}'s",
+                    shards[0].dir.display()
                 ),
             ));
         }
-        let names: Vec<String> = shard.summary["shard"]["unlisted_names"]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|v| v.as_str().map(String::from))
-                    .collect()
-            })
-            .unwrap_or_default();
-        let samples = shard.summary["shard"]["unlisted_samples"]
-            .as_u64()
-            .unwrap_or(0);
-        tally.add_unlisted(samples, &names);
+        copy_rows(
+            shard,
+            reader,
+            (&inputs, &columns),
+            &mut next,
+            &mut writer,
+            &mut tally,
+        )?;
     }
     if let Some(w) = writer {
         let file = w.into_inner().context("cannot write samples.csv")?;
         file.sync_all().context("cannot write samples.csv")?;
     }
-    let Some((columns, mut tally)) = table else {
-        unreachable!("there is at least one shard");
-    };
     let text = |key: &str| head[key].as_str().unwrap_or("").to_string();
     let tolerance = |key: &str| head["tolerance_overrides"][key].as_f64();
     let samples = head["samples"].as_u64().unwrap_or(0);
