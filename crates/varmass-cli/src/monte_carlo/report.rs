@@ -225,7 +225,7 @@ impl Tally {
         let mut lines_in: Vec<Line> = Vec::new();
         for (column, entry) in entries.iter().enumerate() {
             let stats = if entry.numeric {
-                Statistics::of(&self.values.values(column).context(SPILL)?)
+                self.values.statistics(column).context(SPILL)?
             } else {
                 None
             };
@@ -252,7 +252,7 @@ impl Tally {
             if !columns.numeric[i] {
                 continue;
             }
-            let stats = Statistics::of(&self.values.values(self.inputs + i).context(SPILL)?);
+            let stats = self.values.statistics(self.inputs + i).context(SPILL)?;
             let mut item = Map::new();
             item.insert("unit".into(), json!(unit));
             item.insert(

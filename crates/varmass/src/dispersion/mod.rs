@@ -37,4 +37,4 @@ mod statistics;
 
 pub use distribution::{Distribution, DistributionError};
 pub use sampler::{open_uniform, Correlation, Dispersion, DispersionError, SampleStream};
-pub use statistics::{percentile, RunningMoments, Statistics, PERCENTILES};
+pub use statistics::{percentile, percentile_ranks, RunningMoments, Statistics, PERCENTILES};

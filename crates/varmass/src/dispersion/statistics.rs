@@ -60,16 +60,24 @@ impl RunningMoments {
     }
 }
 
+/// Where the p-th percentile (p in [0, 100]) of `n` sorted values lies:
+/// `(k, f)` with h = (n − 1) p / 100, k = ⌊h⌋ and f = h − k, the percentile
+/// being x_k + f (x_{k+1} − x_k), or x_k when k = n − 1 (type 7).
+pub fn percentile_ranks(n: usize, percent: f64) -> (usize, f64) {
+    let h = n.saturating_sub(1) as f64 * (percent / 100.0).clamp(0.0, 1.0);
+    let k = h.floor() as usize;
+    (k, h - k as f64)
+}
+
 /// The p-th percentile (p in [0, 100]) of `sorted` (ascending, not empty):
 /// linear between order statistics (type 7, see the module).
 pub fn percentile(sorted: &[f64], percent: f64) -> f64 {
     let Some(&last) = sorted.last() else {
         return f64::NAN;
     };
-    let h = (sorted.len() - 1) as f64 * (percent / 100.0).clamp(0.0, 1.0);
-    let k = h.floor() as usize;
+    let (k, fraction) = percentile_ranks(sorted.len(), percent);
     match sorted.get(k + 1) {
-        Some(&next) => sorted[k] + (h - k as f64) * (next - sorted[k]),
+        Some(&next) => sorted[k] + fraction * (next - sorted[k]),
         None => last,
     }
 }
