@@ -10,13 +10,14 @@
 
 use anyhow::Result;
 use serde_json::{json, Value as Json};
+use toml::de::DeValue;
 
 use crate::cli::Tolerances;
 use crate::commands::run_settings;
 use crate::dispersion::keys;
 use crate::error::InputError;
 use crate::kinds;
-use crate::monte_carlo::sample::{toml_number, Template};
+use crate::monte_carlo::sample::toml_number;
 use crate::output::summary::Summary;
 use crate::progress::Progress;
 use crate::record::Recorder;
@@ -74,6 +75,17 @@ pub fn with_overrides(source: &Source, overrides: &[(String, Override)]) -> Resu
                 .expected(miss.expected)
                 .maybe_help(miss.help)
         })?;
+        if matches!(node.value, DeValue::Table(_) | DeValue::Array(_)) {
+            return Err(InputError::without_position(
+                &source.path,
+                format!(
+                    "override `{key}`: `{}` is {}, not one value",
+                    node.path,
+                    reader::type_name(node.value)
+                ),
+            )
+            .expected("a key of a number, a string or a boolean"));
+        }
         if paths.contains(&node.path) {
             return Err(InputError::without_position(
                 &source.path,
@@ -84,8 +96,16 @@ pub fn with_overrides(source: &Source, overrides: &[(String, Override)]) -> Resu
         paths.push(node.path.clone());
         targets.push(node.span.clone());
     }
-    let values: Vec<String> = overrides.iter().map(|(_, value)| value.toml()).collect();
-    let text = Template::new(&source.text, &targets).render(&values);
+    let mut order: Vec<usize> = (0..targets.len()).collect();
+    order.sort_by_key(|&i| targets[i].start);
+    let mut text = String::with_capacity(source.text.len());
+    let mut at = 0;
+    for i in order {
+        text.push_str(&source.text[at..targets[i].start]);
+        text.push_str(&overrides[i].1.toml());
+        at = targets[i].end;
+    }
+    text.push_str(&source.text[at..]);
     Ok(Source::new(source.path.clone(), text))
 }
 

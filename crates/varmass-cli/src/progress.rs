@@ -110,6 +110,17 @@ impl SampleProgress {
         }
     }
 
+    /// Progress over `total` samples that is never shown (a run inside
+    /// another program).
+    pub fn hidden(total: u64) -> Self {
+        Self {
+            enabled: false,
+            start: Instant::now(),
+            total,
+            bar: None,
+        }
+    }
+
     /// `done` samples have finished.
     pub fn update(&mut self, done: u64) {
         if !self.enabled {

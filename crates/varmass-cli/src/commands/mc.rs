@@ -133,6 +133,52 @@ fn stop_column(args: &McArgs, context: &SampleContext<'_>) -> Result<usize> {
 pub fn mc(args: &McArgs) -> Result<()> {
     let started = Instant::now();
     let source = Source::read(&args.file)?;
+    let outcome = execute(&source, args, false)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let text = if args.json {
+        outcome.json
+    } else {
+        let mut text = outcome.text;
+        text.push_str(&format!(
+            "time: {} s on {} threads ({} s per sample)\n",
+            crate::number::format_rounded(elapsed, 3),
+            outcome.threads,
+            crate::number::format_rounded(elapsed / outcome.completed.max(1) as f64, 3)
+        ));
+        if let Some(out) = &args.out {
+            text.push_str(&format!("wrote {}\n", out.display()));
+        }
+        text
+    };
+    console::print(&text)?;
+    if outcome.interrupted {
+        std::process::exit(interrupt::EXIT_INTERRUPTED);
+    }
+    Ok(())
+}
+
+/// What a Monte Carlo run gives back besides its files.
+#[derive(Debug, Clone)]
+pub struct McOutcome {
+    /// `mc_summary.json`'s text.
+    pub json: String,
+    /// The text summary.
+    pub text: String,
+    /// Whether an interruption stopped it early.
+    pub interrupted: bool,
+    /// Samples finished.
+    pub completed: u64,
+    /// Threads it ran on.
+    pub threads: usize,
+}
+
+/// Runs the Monte Carlo dispersion of `source` asked for by `args` (whose
+/// `file` names `source` in the summary), writing `--out` if asked.
+/// `in_process` is for a program that embeds the command (the Python
+/// bindings): it installs no signal handler and draws no progress bar; the
+/// program asks the run to stop with [`interrupt::request`].
+pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOutcome> {
+    let source = source.clone();
     let scenario = kinds::load_source(&source)?;
     let plan = read_plan(&source)?;
     let range = match args.shard {
@@ -187,8 +233,12 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
-    let mut progress = SampleProgress::for_terminal(range.end - range.start);
-    interrupt::keep_finished();
+    let mut progress = if in_process {
+        SampleProgress::hidden(range.end - range.start)
+    } else {
+        interrupt::keep_finished();
+        SampleProgress::for_terminal(range.end - range.start)
+    };
     let ending = runner::run(&context, range.clone(), threads, |row| {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
@@ -232,24 +282,11 @@ pub fn mc(args: &McArgs) -> Result<()> {
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
         staging.commit()?;
     }
-    let elapsed = started.elapsed().as_secs_f64();
-    let text = if args.json {
-        json
-    } else {
-        let mut text = summary.text;
-        text.push_str(&format!(
-            "time: {} s on {threads} threads ({} s per sample)\n",
-            crate::number::format_rounded(elapsed, 3),
-            crate::number::format_rounded(elapsed / tally.completed.max(1) as f64, 3)
-        ));
-        if let Some(out) = &args.out {
-            text.push_str(&format!("wrote {}\n", out.display()));
-        }
-        text
-    };
-    console::print(&text)?;
-    if interrupted {
-        std::process::exit(interrupt::EXIT_INTERRUPTED);
-    }
-    Ok(())
+    Ok(McOutcome {
+        json,
+        text: summary.text,
+        interrupted,
+        completed: tally.completed,
+        threads,
+    })
 }

@@ -67,6 +67,19 @@ pub fn requested() -> bool {
     REQUESTED.load(Ordering::Relaxed)
 }
 
+/// Asks a run to stop as a first signal does under [`keep_finished`],
+/// without a signal: for a program that embeds the command line and
+/// watches its own signals (the Python bindings).
+pub fn request() {
+    REQUESTED.store(true, Ordering::SeqCst);
+}
+
+/// Forgets an earlier request to stop, before a new run in the same
+/// process (a signal handler's request, or [`request`]).
+pub fn clear() {
+    REQUESTED.store(false, Ordering::SeqCst);
+}
+
 /// Unregisters `folder` (written and moved in, or removed).
 pub fn forget(folder: &Path) {
     hold().retain(|p| p != folder);

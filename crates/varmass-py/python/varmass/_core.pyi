@@ -46,6 +46,11 @@ def monte_carlo(
     scenario: Scenario,
     samples: int,
     seed: int,
-    threads: int,
-    shard: Optional[tuple[int, int]],
-) -> tuple[str, str]: ...
+    out: Union[str, PathLike[str]],
+    threads: Optional[int] = None,
+    shard: Optional[tuple[int, int]] = None,
+    until_sem: Optional[str] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> tuple[str, bool]: ...
+def merge(dirs: list[str], out: Union[str, PathLike[str]]) -> str: ...

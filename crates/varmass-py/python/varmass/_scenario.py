@@ -76,14 +76,38 @@ class Scenario:
         seed: int = 0,
         threads: Optional[int] = None,
         shard: Optional[tuple[int, int]] = None,
+        until_sem: Optional[str] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        out: Union[str, os.PathLike, None] = None,
     ):
         """Runs the file's ``[[dispersion]]`` as ``varmass mc`` does and
-        returns a :class:`~varmass.MonteCarlo` (per-sample table and
-        statistics). ``shard=(k, n)`` runs the k-th of n slices of the
-        sample indices (``--shard k/n``)."""
+        returns a :class:`~varmass.MonteCarlo` (the per-sample table and the
+        statistics of ``mc_summary.json``).
+
+        ``seed`` keys every sample's random stream (sample k draws the same
+        values whatever the threads or shards); ``threads`` defaults to
+        every core; ``shard=(k, n)`` runs the k-th of n contiguous blocks of
+        the sample indices (``--shard k/n``); ``until_sem="OUTPUT=TARGET"``
+        stops once OUTPUT's standard error is below TARGET (checked every
+        100 samples), ``samples`` being the most; ``out`` keeps
+        ``samples.csv`` and ``mc_summary.json`` in that folder (else a
+        temporary one is used and removed). Ctrl-C stops claiming samples,
+        lets those under way finish, and raises ``KeyboardInterrupt``.
+        """
         from ._monte_carlo import run_monte_carlo
 
-        return run_monte_carlo(self, samples, seed=seed, threads=threads, shard=shard)
+        return run_monte_carlo(
+            self,
+            samples,
+            seed=seed,
+            threads=threads,
+            shard=shard,
+            until_sem=until_sem,
+            rtol=rtol,
+            atol=atol,
+            out=out,
+        )
 
     def __repr__(self) -> str:
         return f"Scenario({self.path!r})"
