@@ -11,6 +11,7 @@
 
 use super::options::Method;
 use super::outcome::{Outcome, StopReason};
+use super::rodas;
 use super::root::brent;
 use super::solver::{Run, Solver};
 use super::stages;
@@ -53,7 +54,7 @@ impl<S: State> Solver<S> {
                 EventKind::State(crossing) => {
                     // After a step, f(t_new, y_new) is the FSAL stage.
                     let g1 = if stepped {
-                        let slot = self.options.method.derivative_slot();
+                        let slot = self.method.derivative_slot();
                         sys.event_value_with_derivative(i, t_new, y_new, &run.work.k[slot])
                     } else {
                         sys.event_value(i, t_new, y_new)
@@ -226,13 +227,14 @@ impl<S: State> Solver<S> {
             return;
         }
         // The step is (dense.t_old, dense.y_old) -> (+ dense.h, work.y_new).
-        match self.options.method {
+        match self.method {
             Method::Dop853 => {
                 stages::dop853_dense(sys, &mut run.work, &mut run.dense);
                 run.stats.rhs_evals += 3;
             }
             Method::Dopri5 => stages::dopri5_dense(&run.work, &mut run.dense),
             Method::Rk4 => stages::hermite_dense(&run.work, &mut run.dense),
+            Method::Rodas => rodas::rodas_dense(&run.work, &mut run.dense),
         }
         run.dense_ready = true;
     }

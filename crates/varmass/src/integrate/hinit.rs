@@ -19,7 +19,7 @@ impl<S: State> Solver<S> {
     where
         Sys: OdeSystem<State = S>,
     {
-        let order = self.options.method.order() as f64;
+        let order = self.method.order() as f64;
         let w = &mut run.work;
         let (y0, f0) = (y.as_slice(), w.k[0].as_slice());
         let (rtol, atol) = (w.rtol.as_slice(), w.atol.as_slice());

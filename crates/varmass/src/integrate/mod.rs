@@ -3,9 +3,13 @@
 //! Explicit Runge–Kutta methods after Hairer, Nørsett & Wanner, *Solving
 //! Ordinary Differential Equations I* (2nd ed., 1993): DOP853 (the default)
 //! and DOPRI5 with Hairer's error norms, step-size controller (with PI
-//! stabilisation), automatic initial step (HINIT) and FSAL; classical RK4
-//! with a fixed step for teaching and reference. Every solve reports its
-//! right-hand-side evaluations and accepted and rejected steps.
+//! stabilisation), automatic initial step (HINIT), FSAL and Hairer's test
+//! for stiffness; classical RK4 with a fixed step for teaching and
+//! reference. For stiff problems, the Rosenbrock method RODAS of Hairer &
+//! Wanner, *Solving ODEs II* (2nd ed., 1996), with a finite-difference
+//! Jacobian (theory §10); a system may ask for it per solve
+//! ([`OdeSystem::stiff`], [`Options::stiff_method`]). Every solve reports
+//! its right-hand-side evaluations and accepted and rejected steps.
 //!
 //! Events are zeros of functions g(t, y), located with Brent's method on the
 //! method's continuous extension, or fixed times hit exactly by shortening a
@@ -19,12 +23,15 @@
 mod dop853_coefficients;
 mod events;
 mod hinit;
+mod linear;
 mod options;
 mod outcome;
+mod rodas;
 mod root;
 mod solver;
 mod stages;
 mod state;
+mod stiffness;
 mod system;
 
 pub use options::{Controller, Method, Options, OptionsError, StepControl};

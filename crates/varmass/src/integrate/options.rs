@@ -1,7 +1,8 @@
 //! Integrator settings: the method, tolerances, step limits and the step-size
 //! controller.
 
-/// The Runge–Kutta method.
+/// The integration method: explicit Runge–Kutta, or the linearly implicit
+/// Rosenbrock method RODAS for stiff problems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// Dormand & Prince's 8(5,3) pair with its 7th-order dense output
@@ -14,6 +15,12 @@ pub enum Method {
     /// output is the cubic Hermite interpolant of the step's end values and
     /// slopes (3rd order).
     Rk4,
+    /// Hairer & Wanner's RODAS, a Rosenbrock method of order 4 with an
+    /// embedded 3rd-order estimate, stiffly accurate and L-stable, with its
+    /// 3rd-order dense output (HNW II, VI.4, the code `rodas.f`; theory
+    /// §10, (V.76)–(V.80)). Each step solves linear systems with
+    /// W = I − hγJ, J a finite-difference Jacobian: for stiff problems.
+    Rodas,
 }
 
 impl Method {
@@ -22,7 +29,7 @@ impl Method {
         match self {
             Method::Dop853 => 8,
             Method::Dopri5 => 5,
-            Method::Rk4 => 4,
+            Method::Rk4 | Method::Rodas => 4,
         }
     }
 
@@ -32,6 +39,7 @@ impl Method {
             Method::Dop853 => 12,
             Method::Dopri5 => 6,
             Method::Rk4 => 4,
+            Method::Rodas => super::rodas::DERIVATIVE_SLOT,
         }
     }
 }
@@ -52,16 +60,19 @@ pub enum StepControl {
 /// Hairer's step-size controller with PI stabilisation (HNW I, II.4 and the
 /// codes DOP853/DOPRI5): h_new = h / clamp(err^e / err_old^beta / safety,
 /// 1 / max_factor, 1 / min_factor), with e = 1/8 - beta/5 (DOP853) or
-/// 1/5 - 3 beta/4 (DOPRI5). Unset fields take the defaults of Hairer's codes.
+/// 1/5 - 3 beta/4 (DOPRI5). RODAS takes e = 1/4 and beta = 0, and after an
+/// accepted step also Gustafsson's predictive step (V.80), as `rodas.f`.
+/// Unset fields take the defaults of Hairer's codes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controller {
     /// Safety factor, in (1e-4, 1) (default 0.9).
     pub safety: Option<f64>,
-    /// Smallest allowed h_new / h, in (0, 1] (DOP853 1/3, DOPRI5 0.2).
+    /// Smallest allowed h_new / h, in (0, 1] (DOP853 1/3, DOPRI5 and RODAS 0.2).
     pub min_factor: Option<f64>,
-    /// Largest allowed h_new / h, at least 1 (DOP853 6, DOPRI5 10).
+    /// Largest allowed h_new / h, at least 1 (DOP853 and RODAS 6, DOPRI5 10).
     pub max_factor: Option<f64>,
-    /// PI stabilisation parameter beta, in [0, 0.2] (DOP853 0, DOPRI5 0.04).
+    /// PI stabilisation parameter beta, in [0, 0.2] (DOP853 and RODAS 0,
+    /// DOPRI5 0.04).
     pub beta: Option<f64>,
 }
 
@@ -82,6 +93,8 @@ impl Controller {
     pub(crate) fn resolve(&self, method: Method) -> ControllerConstants {
         let (min_factor, max_factor, beta, exponent_base, beta_weight) = match method {
             Method::Dop853 => (1.0 / 3.0, 6.0, 0.0, 1.0 / 8.0, 0.2),
+            // rodas.f: 0.2 <= h_new/h <= 6, err^(1/4).
+            Method::Rodas => (0.2, 6.0, 0.0, 0.25, 0.0),
             Method::Dopri5 | Method::Rk4 => (0.2, 10.0, 0.04, 0.2, 0.75),
         };
         let beta = self.beta.unwrap_or(beta);
@@ -100,6 +113,12 @@ impl Controller {
 pub struct Options {
     /// The method (default DOP853).
     pub method: Method,
+    /// The method an adaptive solve of a system that may turn stiff
+    /// ([`OdeSystem::stiff`](super::OdeSystem::stiff)) switches to from an
+    /// explicit `method` once Hairer's test finds its steps held by
+    /// stability (theory (V.81)); `None` keeps `method` throughout
+    /// (default [`Method::Rodas`]).
+    pub stiff_method: Option<Method>,
     /// Adaptive or fixed steps (default adaptive).
     pub step_control: StepControl,
     /// Relative tolerance, applied to every component unless per-component
@@ -131,6 +150,7 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             method: Method::Dop853,
+            stiff_method: Some(Method::Rodas),
             step_control: StepControl::Adaptive,
             rtol: 1e-6,
             atol: 1e-6,
@@ -159,6 +179,18 @@ impl Options {
     /// methods: `Options::dop853().rtol(1e-10).atol(1e-10)`.
     pub fn dop853() -> Self {
         Self::new(Method::Dop853, 1e-6, 1e-6)
+    }
+
+    /// Default options with RODAS (adaptive), for stiff problems.
+    pub fn rodas() -> Self {
+        Self::new(Method::Rodas, 1e-6, 1e-6)
+    }
+
+    /// Sets the method the solves of systems that may turn stiff switch
+    /// to (`None`: `method` throughout).
+    pub fn stiff_method(mut self, method: Option<Method>) -> Self {
+        self.stiff_method = method;
+        self
     }
 
     /// Default options with DOPRI5 (adaptive).
@@ -227,7 +259,7 @@ impl Options {
         };
         match self.step_control {
             StepControl::Adaptive => {
-                if self.method == Method::Rk4 {
+                if self.method == Method::Rk4 || self.stiff_method == Some(Method::Rk4) {
                     return Err(OptionsError::NoErrorEstimate);
                 }
                 positive("rtol", self.rtol)?;

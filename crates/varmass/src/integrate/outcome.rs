@@ -3,6 +3,15 @@
 
 use super::options::OptionsError;
 
+/// The end of a failure's message when the problem looked stiff.
+fn stiff_hint(looks_stiff: &bool) -> &'static str {
+    if *looks_stiff {
+        "; the problem looks stiff: try the implicit method Method::Rodas"
+    } else {
+        ""
+    }
+}
+
 /// Counters of one solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Stats {
@@ -64,7 +73,7 @@ pub enum SolveError<S: std::fmt::Debug> {
     #[error("bad integrator settings: {0}")]
     Options(#[from] OptionsError),
     /// The step size fell below the minimum or below round-off.
-    #[error("step size {step_s:e} s too small at t = {t} s (state {y:?}): the problem may be singular or stiff there")]
+    #[error("step size {step_s:e} s too small at t = {t} s (state {y:?}): the problem may be singular or stiff there{}", stiff_hint(.looks_stiff))]
     StepSizeTooSmall {
         /// Time, s.
         t: f64,
@@ -72,9 +81,12 @@ pub enum SolveError<S: std::fmt::Debug> {
         y: S,
         /// The step that was too small, s.
         step_s: f64,
+        /// Hairer's test found the problem stiff (theory (V.81)): an
+        /// explicit method's steps were held by stability.
+        looks_stiff: bool,
     },
     /// More steps than allowed.
-    #[error("more than {max_steps} steps, stopped at t = {t} s (state {y:?})")]
+    #[error("more than {max_steps} steps, stopped at t = {t} s (state {y:?}){}", stiff_hint(.looks_stiff))]
     TooManySteps {
         /// Time, s.
         t: f64,
@@ -82,6 +94,8 @@ pub enum SolveError<S: std::fmt::Debug> {
         y: S,
         /// The limit.
         max_steps: u64,
+        /// Hairer's test found the problem stiff (theory (V.81)).
+        looks_stiff: bool,
     },
     /// The right-hand side returned a NaN or an infinity: at (t, y), or in
     /// the stages of a step from (t, y), the last finite point, that still

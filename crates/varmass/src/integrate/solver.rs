@@ -4,19 +4,28 @@
 //! output, dense output) is in `events.rs`, the first step in `hinit.rs`.
 //!
 //! A [`Solver`] owns every buffer it needs; after the first solve of a given
-//! number of events, a solve allocates nothing (the observer may).
+//! number of events (and, for RODAS, of a given state dimension), a solve
+//! allocates nothing (the observer may).
+//!
+//! Each solve picks its method from the options and the system's hint
+//! ([`Options::stiff_method`], [`OdeSystem::stiff`]): the explicit
+//! methods step here with `stages.rs`, RODAS with `rodas.rs` (a Jacobian
+//! at each new step's start, W factored for each trial step).
 
-use super::options::{ControllerConstants, Method, Options, OptionsError, StepControl};
+use super::options::{Method, Options, OptionsError, StepControl};
 use super::outcome::{Outcome, SolveError, Stats, StopReason};
+use super::rodas::{self, RodasWork};
 use super::stages::{self, Dense, Work};
 use super::state::State;
+use super::stiffness::StiffnessTest;
 use super::system::{EventKind, Observer, OdeSystem, OutputMode};
 
 /// A reusable integrator for states of type `S`.
 #[derive(Debug, Clone)]
 pub struct Solver<S> {
     pub(super) options: Options,
-    controller: ControllerConstants,
+    /// The method of the current (or last) solve.
+    pub(super) method: Method,
     component_tolerances: Option<(S, S)>,
     /// Event function values at the start of the current step.
     pub(super) g_old: Vec<f64>,
@@ -27,6 +36,8 @@ pub struct Solver<S> {
     /// The stage and dense-output buffers of the last solve, kept for the
     /// next one (they are large for a `DynState`: no need to rebuild them).
     spare: Option<Buffers<S>>,
+    /// RODAS's Jacobian and factors, made by the first RODAS solve.
+    rodas: Option<Box<RodasWork>>,
 }
 
 /// The stage and dense-output buffers of one solve.
@@ -49,13 +60,14 @@ impl<S: State> Solver<S> {
     pub fn new(options: Options) -> Result<Self, OptionsError> {
         options.validate()?;
         Ok(Self {
-            controller: options.controller.resolve(options.method),
+            method: options.method,
             options,
             component_tolerances: None,
             g_old: Vec::new(),
             g_new: Vec::new(),
             hits: Vec::new(),
             spare: None,
+            rodas: None,
         })
     }
 
@@ -158,10 +170,59 @@ impl<S: State> Solver<S> {
         Sys: OdeSystem<State = S>,
         O: Observer<S>,
     {
+        // The stiff method this solve may switch to (V.81).
+        let opts = &self.options;
+        let switch_to = match opts.stiff_method {
+            Some(stiff)
+                if opts.step_control == StepControl::Adaptive
+                    && stiff != opts.method
+                    && sys.stiff(t0, &y0) =>
+            {
+                Some(stiff)
+            }
+            _ => None,
+        };
+        let mut rodas_work = self.rodas.take();
+        let result = self.step_loop(sys, t0, y0, t_end, run, switch_to, &mut rodas_work);
+        self.rodas = rodas_work;
+        result
+    }
+
+    /// RODAS's buffers for states like `y` (made once for a dimension,
+    /// then kept), readied for a solve from `y`.
+    fn ready_rodas<Sys: OdeSystem<State = S>>(slot: &mut Option<Box<RodasWork>>, sys: &Sys, y: &S) {
+        if slot.as_ref().is_none_or(|work| work.dim() != y.dim()) {
+            *slot = Some(Box::new(RodasWork::new(y.dim())));
+        }
+        if let Some(work) = slot.as_deref_mut() {
+            work.prepare(sys, y);
+        }
+    }
+
+    /// The step loop of [`integrate`](Self::integrate): the options'
+    /// method, switched to `switch_to` when Hairer's test finds the
+    /// problem stiff.
+    #[allow(clippy::too_many_arguments)]
+    fn step_loop<Sys, O>(
+        &mut self,
+        sys: &mut Sys,
+        t0: f64,
+        y0: S,
+        t_end: f64,
+        run: &mut Run<'_, S, O>,
+        mut switch_to: Option<Method>,
+        rodas_work: &mut Option<Box<RodasWork>>,
+    ) -> Result<Outcome<S>, SolveError<S>>
+    where
+        Sys: OdeSystem<State = S>,
+        O: Observer<S>,
+    {
         let opts = self.options;
         let dir = run.direction;
-        let method = opts.method;
         let adaptive = opts.step_control == StepControl::Adaptive;
+        let mut method = opts.method;
+        self.method = method;
+        let mut controller = opts.controller.resolve(method);
         let n_events = sys.event_count();
         self.g_old.clear();
         self.g_old.resize(n_events, 0.0);
@@ -212,6 +273,14 @@ impl<S: State> Solver<S> {
         // The last trial step was rejected for a NaN or an infinity.
         let mut non_finite_last = false;
         let mut steps: u64 = 0;
+        // RODAS: whether the Jacobian is that of (t, y); Gustafsson's
+        // predictive controller's last accepted step and its error (V.80).
+        if method == Method::Rodas {
+            Self::ready_rodas(rodas_work, sys, &y);
+        }
+        let mut jacobian_current = false;
+        let mut accepted_step: Option<(f64, f64)> = None;
+        let mut stiffness = StiffnessTest::default();
 
         loop {
             if steps >= opts.max_steps {
@@ -219,6 +288,7 @@ impl<S: State> Solver<S> {
                     t,
                     y,
                     max_steps: opts.max_steps,
+                    looks_stiff: stiffness.looks_stiff,
                 });
             }
             // Land exactly on the next stop: the end of the span or a pending
@@ -234,6 +304,7 @@ impl<S: State> Solver<S> {
                     // without a step, and keep the controller's step.
                     let t_old = t;
                     t = t_stop;
+                    jacobian_current = false;
                     if let Some(end) = self.after_step(sys, t, &y, t_old, t_end, run, false) {
                         return Ok(self.end_outcome(end, run, 0.0));
                     }
@@ -254,6 +325,7 @@ impl<S: State> Solver<S> {
                     t,
                     y,
                     step_s: h_step,
+                    looks_stiff: stiffness.looks_stiff,
                 });
             }
             steps += 1;
@@ -265,16 +337,38 @@ impl<S: State> Solver<S> {
                     stages::rk4_step(sys, &mut run.work, t, &y, h_step);
                     0.0
                 }
+                Method::Rodas => {
+                    let Some(work) = rodas_work.as_deref_mut() else {
+                        unreachable!("integrate makes RODAS's buffers");
+                    };
+                    if !jacobian_current {
+                        work.jacobian(sys, &mut run.work, t, &y, dir);
+                        run.stats.rhs_evals += work.jacobian_cost();
+                        jacobian_current = true;
+                    }
+                    // A singular W counts as a failed trial (rodas.f halves h).
+                    rodas::rodas_step(sys, &mut run.work, work, t, &y, h_step, adaptive)
+                        .unwrap_or(f64::NAN)
+                }
             };
             run.stats.rhs_evals += match method {
                 Method::Dop853 => 11,
                 Method::Dopri5 => 6,
                 Method::Rk4 => 3,
+                Method::Rodas => 5,
             };
+            if method == Method::Rodas && !adaptive && !err.is_finite() {
+                return Err(SolveError::StepSizeTooSmall {
+                    t,
+                    y,
+                    step_s: h_step,
+                    looks_stiff: false,
+                });
+            }
 
             let mut h_new = h_step;
             if adaptive {
-                let c = &self.controller;
+                let c = &controller;
                 if !err.is_finite() || !run.work.y_new.is_finite() {
                     // A stage left the domain of the right-hand side: retry smaller.
                     run.stats.steps_rejected += 1;
@@ -310,7 +404,22 @@ impl<S: State> Solver<S> {
                     let fac = (c.exponent * ln_err - c.beta * ln_err_old).exp() / c.safety;
                     // ln(max(err, 1e-4)), as Hairer's FACOLD.
                     ln_err_old = ln_err.max(LN_ERR_OLD_FLOOR);
-                    fac
+                    if method == Method::Rodas {
+                        // Gustafsson's predictive step (rodas.f's PRED):
+                        // fac = max(fac, (h_acc/h) (err²/err_acc)^(1/4) / safety).
+                        let gustafsson = match accepted_step {
+                            Some((h_acc, err_acc)) => {
+                                (h_acc / h_step)
+                                    * (c.exponent * (2.0 * ln_err - err_acc.ln())).exp()
+                                    / c.safety
+                            }
+                            None => 0.0,
+                        };
+                        accepted_step = Some((h_step, err.max(1e-2)));
+                        fac.max(gustafsson.clamp(c.inverse_max_factor, c.inverse_min_factor))
+                    } else {
+                        fac
+                    }
                 }
                 .clamp(c.inverse_max_factor, c.inverse_min_factor);
                 h_new = h_step / fac;
@@ -343,7 +452,20 @@ impl<S: State> Solver<S> {
                     sys.rhs(t_new, &run.work.y_new, &mut run.work.k[4]);
                     run.stats.rhs_evals += 1;
                 }
+                Method::Rodas => {
+                    let slot = rodas::DERIVATIVE_SLOT;
+                    sys.rhs(t_new, &run.work.y_new, &mut run.work.k[slot]);
+                    run.stats.rhs_evals += 1;
+                    jacobian_current = false;
+                }
                 Method::Dopri5 => {}
+            }
+            if adaptive {
+                // Hairer's test for stiffness (V.81), before the events
+                // reuse the stage scratch.
+                let every_step = switch_to.is_some();
+                let accepted = run.stats.steps_accepted + 1;
+                stiffness.after_step(method, accepted, h_step, &run.work, every_step);
             }
             let f_slot = method.derivative_slot();
             if !run.work.k[f_slot].is_finite() {
@@ -365,6 +487,19 @@ impl<S: State> Solver<S> {
             first[0].assign_from(&rest[f_slot - 1]);
             t = t_new;
             std::mem::swap(&mut self.g_old, &mut self.g_new);
+            if let Some(stiff) = switch_to.filter(|_| stiffness.switch_due()) {
+                // Stability holds the explicit steps: go on with the stiff
+                // method from here, with the step the controller proposed.
+                switch_to = None;
+                method = stiff;
+                self.method = stiff;
+                controller = opts.controller.resolve(stiff);
+                ln_err_old = LN_ERR_OLD_FLOOR;
+                if stiff == Method::Rodas {
+                    Self::ready_rodas(rodas_work, sys, &y);
+                    jacobian_current = false;
+                }
+            }
             h = match opts.step_control {
                 StepControl::Fixed { step_s } => dir * step_s,
                 StepControl::Adaptive => h_new,

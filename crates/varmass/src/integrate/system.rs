@@ -106,6 +106,28 @@ pub trait OdeSystem {
         None
     }
 
+    /// Whether the solve starting at (t, y) may turn stiff: its Jacobian
+    /// may come to have eigenvalues λ with |λ| far above the rate at which
+    /// the solution changes, so that an explicit method's steps are held
+    /// to |hλ| of a few by stability, not accuracy (theory §10). Read once
+    /// at the start of each solve: an adaptive explicit solve of such a
+    /// system tests every step for stiffness (V.81) and, once it finds it,
+    /// goes on with the options' [`stiff_method`](super::Options::stiff_method)
+    /// (RODAS by default). By default, false.
+    fn stiff(&self, _t: f64, _y: &Self::State) -> bool {
+        false
+    }
+
+    /// Whether component `index` stays constant through the solve starting
+    /// at `y`: f_index(t, y') = 0 at every (t, y') the solve can reach. The
+    /// implicit method's finite-difference Jacobian then leaves out its row
+    /// and column, which change nothing (theory (V.79)), and saves its
+    /// evaluation. Read once at the start of each solve that uses it. By
+    /// default, false (every component is differentiated).
+    fn constant_component(&self, _y: &Self::State, _index: usize) -> bool {
+        false
+    }
+
     /// [`event_value`](Self::event_value) at a point where the integrator
     /// already holds the derivative, `dydt` = f(t, y) (the end of an
     /// accepted step: the FSAL stage). A system whose event function needs

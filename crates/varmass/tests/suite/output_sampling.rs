@@ -108,6 +108,7 @@ fn grid_output_hits_step_ends_exactly_and_interpolates_inside_steps() {
             Method::Dop853 => 1e-9,
             Method::Dopri5 => 1e-6,
             Method::Rk4 => 1e-4,
+            Method::Rodas => unreachable!("not in this test"),
         };
         for (t, y) in &rec.samples {
             if let Some((_, y_step)) = steps.samples.iter().find(|s| s.0 == *t) {

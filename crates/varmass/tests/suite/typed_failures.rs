@@ -60,9 +60,16 @@ fn step_size_too_small_at_a_blow_up() {
         .solve(&mut BlowUp, 0.0, [1.0], 2.0, &mut ())
         .unwrap_err();
     let message = show(&err);
-    let SolveError::StepSizeTooSmall { t, y, step_s } = err else {
+    let SolveError::StepSizeTooSmall {
+        t,
+        y,
+        step_s,
+        looks_stiff,
+    } = err
+    else {
         panic!("{err:?}");
     };
+    assert!(!looks_stiff, "a blow-up is not stiff");
     assert!((t - 1.0).abs() < 1e-6, "stopped at t = {t}");
     assert!(y[0] > 1e8, "y = {y:?}");
     assert!(step_s > 0.0 && step_s <= 10.0 * f64::EPSILON * t);
@@ -86,7 +93,7 @@ fn step_size_below_the_minimum() {
         .solve(&mut BlowUp, 0.0, [1.0], 2.0, &mut ())
         .unwrap_err();
     let message = show(&err);
-    let SolveError::StepSizeTooSmall { t, y, step_s } = err else {
+    let SolveError::StepSizeTooSmall { t, y, step_s, .. } = err else {
         panic!("{err:?}");
     };
     assert!(step_s < 1e-3 && step_s > 0.0, "step {step_s}");
@@ -106,9 +113,16 @@ fn too_many_steps() {
         .solve(&mut Oscillator, 0.0, [1.0, 0.0], 1000.0, &mut ())
         .unwrap_err();
     let message = show(&err);
-    let SolveError::TooManySteps { t, y, max_steps } = err else {
+    let SolveError::TooManySteps {
+        t,
+        y,
+        max_steps,
+        looks_stiff,
+    } = err
+    else {
         panic!("{err:?}");
     };
+    assert!(!looks_stiff, "an oscillator is not stiff");
     assert_eq!(max_steps, 10);
     assert!(t > 0.0 && t < 1000.0);
     assert!((y[0] - t.cos()).abs() < 1e-8, "the state where it stopped");

@@ -299,6 +299,24 @@ impl<M: Model> OdeSystem for Augmented<M> {
         self.model.next_break(t, direction)
     }
 
+    /// The model's hint: the integrals change nothing of the dynamics' time
+    /// scales.
+    #[inline]
+    fn stiff(&self, t: f64, y: &DynState) -> bool {
+        if self.integrals.is_empty() {
+            return self.model.stiff(t, y);
+        }
+        self.model.stiff(t, &self.model_state(y))
+    }
+
+    /// The model's constant components; no integral is constant.
+    fn constant_component(&self, y: &DynState, index: usize) -> bool {
+        if self.integrals.is_empty() {
+            return self.model.constant_component(y, index);
+        }
+        index < self.n && self.model.constant_component(&self.model_state(y), index)
+    }
+
     /// The model's events and the scenario's. (The stop after a failed
     /// action, index `event_count()`, is never seen by the integrator: an
     /// action fails between phases, and the driver finds the stop pending.)

@@ -517,6 +517,26 @@ impl OdeSystem for RigidBodySystem {
         );
     }
 
+    /// A held body with nothing flowing (the descents under a canopy,
+    /// [`holds_as_particle`](Self::holds_as_particle), (V.29)) is stiff:
+    /// a canopy's drag relaxes the velocity to the terminal one in a
+    /// fraction of a second while the path changes over tens of seconds
+    /// (theory §10).
+    fn stiff(&self, _t: f64, y: &DynState) -> bool {
+        self.holds_as_particle(y.as_slice())
+    }
+
+    /// Held with nothing flowing, only the position and velocity move: the
+    /// attitude, ω and the element masses are constant (V.29).
+    fn constant_component(&self, y: &DynState, index: usize) -> bool {
+        match self.layout.translation {
+            Some(first) if self.holds_as_particle(y.as_slice()) => {
+                !(first..first + 6).contains(&index)
+            }
+            _ => false,
+        }
+    }
+
     /// The nearest break point of the running streams' rate laws
     /// ([`RateLaw::next_break_s`](crate::model::RateLaw::next_break_s)).
     fn next_break(&self, t: f64, direction: f64) -> Option<f64> {
