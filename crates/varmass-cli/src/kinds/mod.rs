@@ -176,6 +176,10 @@ impl<'n, S: State, F: Fn(usize) -> &'n str> Observer<S> for ForwardingObserver<'
     }
 }
 
+/// What a failure says when the explicit method found the problem stiff
+/// (Hairer's test, theory (V.81)).
+const STIFF: &str = "the problem looks stiff; try method = \"rodas\" in [integrator]";
+
 /// The failure of a solve, with the time and the state by name.
 pub fn solve_failure(
     error: &SolveError<DynState>,
@@ -184,21 +188,35 @@ pub fn solve_failure(
 ) -> SolveFailure {
     let (message, t, y) = match error {
         SolveError::Options(e) => (format!("bad integrator settings: {e}"), start.0, start.1),
-        SolveError::StepSizeTooSmall { t, y, step_s } => (
-            format!("the step size fell to {step_s:e} s: the problem may be singular or stiff there"),
+        SolveError::StepSizeTooSmall {
+            t,
+            y,
+            step_s,
+            looks_stiff,
+        } => (
+            if *looks_stiff {
+                format!("the step size fell to {step_s:e} s: {STIFF}")
+            } else {
+                format!("the step size fell to {step_s:e} s: the problem may be singular or stiff there")
+            },
             *t,
             y,
         ),
-        SolveError::TooManySteps { t, y, max_steps } => (
-            format!("more than {max_steps} steps (raise `max_steps` in [integrator], or loosen the tolerances)"),
+        SolveError::TooManySteps {
+            t,
+            y,
+            max_steps,
+            looks_stiff,
+        } => (
+            if *looks_stiff {
+                format!("more than {max_steps} steps: {STIFF}")
+            } else {
+                format!("more than {max_steps} steps (raise `max_steps` in [integrator], or loosen the tolerances)")
+            },
             *t,
             y,
         ),
-        SolveError::NonFiniteDerivative { t, y } => (
-            non_finite::NON_FINITE.to_string(),
-            *t,
-            y,
-        ),
+        SolveError::NonFiniteDerivative { t, y } => (non_finite::NON_FINITE.to_string(), *t, y),
         SolveError::NonFiniteInput { t, y } => (
             "the initial state or the time span is not finite".to_string(),
             *t,

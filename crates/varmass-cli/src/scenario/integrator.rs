@@ -3,7 +3,10 @@
 //!
 //! ```toml
 //! [integrator]
-//! method = "dop853"     # "dop853" (default), "dopri5" or "rk4"
+//! method = "dop853"     # "dop853" (default), "dopri5", "rk4" or "rodas" (implicit, for stiff problems)
+//! stiff_method = "rodas" # where a model may turn stiff (a rocket under its canopy), the
+//!                        # method it switches to when the explicit one finds it stiff:
+//!                        # "rodas" (default), or the `method` itself to keep it throughout
 //! rtol = 1e-9           # relative tolerance (adaptive methods), > 0
 //! atol = 1e-9           # absolute tolerance, in each variable's unit, > 0
 //! step = 0.01           # fixed step, s (required for rk4; makes any method fixed-step)
@@ -25,10 +28,21 @@ pub const KEYS: &[&str] = &[
     "max_step",
     "initial_step",
     "max_steps",
+    "stiff_method",
 ];
 
 /// Method names, as written in the file.
-pub const METHODS: &[&str] = &["dop853", "dopri5", "rk4"];
+pub const METHODS: &[&str] = &["dop853", "dopri5", "rk4", "rodas"];
+
+/// The method named `name` (one of [`METHODS`]).
+fn method_named(name: &str) -> Method {
+    match name {
+        "dopri5" => Method::Dopri5,
+        "rk4" => Method::Rk4,
+        "rodas" => Method::Rodas,
+        _ => Method::Dop853,
+    }
+}
 
 /// Default tolerances of a scenario (tighter than the library's 1e-6, since
 /// users compare with closed forms).
@@ -42,11 +56,17 @@ pub fn read(table: Option<Table<'_>>) -> Result<Options> {
     };
     let method_node = table.get("method");
     if let Some(node) = &method_node {
-        options.method = match node.choice(METHODS)? {
-            "dopri5" => Method::Dopri5,
-            "rk4" => Method::Rk4,
-            _ => Method::Dop853,
-        };
+        options.method = method_named(node.choice(METHODS)?);
+    }
+    if let Some(node) = table.get("stiff_method") {
+        let stiff = method_named(node.choice(METHODS)?);
+        if stiff == Method::Rk4 {
+            let mut err = node.error("");
+            err.message =
+                "the method \"rk4\" has no error estimate: it cannot be a stiff method".into();
+            return Err(err.expected("\"rodas\", or the `method` itself"));
+        }
+        options.stiff_method = Some(stiff);
     }
     if let Some(node) = table.get("rtol") {
         options.rtol = node.positive()?;

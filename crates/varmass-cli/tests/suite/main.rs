@@ -52,5 +52,6 @@ mod round_planet_scenarios;
 mod run_reports;
 mod scenario_actions_and_integrals;
 mod stdout_errors;
+mod stiff_problems;
 mod stream_switch_actions;
 mod wind_profile_scenarios;

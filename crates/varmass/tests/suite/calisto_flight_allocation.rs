@@ -48,6 +48,12 @@ impl<M: Model> OdeSystem for Counted<M> {
     fn next_break(&self, t: f64, direction: f64) -> Option<f64> {
         self.inner.next_break(t, direction)
     }
+    fn stiff(&self, t: f64, y: &DynState) -> bool {
+        self.inner.stiff(t, y)
+    }
+    fn constant_component(&self, y: &DynState, index: usize) -> bool {
+        self.inner.constant_component(y, index)
+    }
     fn event_count(&self) -> usize {
         self.inner.event_count()
     }

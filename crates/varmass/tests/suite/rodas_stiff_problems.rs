@@ -274,20 +274,14 @@ fn rodas_locates_events_on_its_dense_output_to_the_tolerance() {
     assert!(worst < 1e3 * tol, "{worst:e}");
 }
 
-/// The oscillator, saying it is stiff.
-struct StiffSaying;
+/// x' = −x + c, c' = 0, with c declared constant.
+struct WithConstant;
 
-impl OdeSystem for StiffSaying {
+impl OdeSystem for WithConstant {
     type State = [f64; 2];
-    fn rhs(&mut self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
-        Oscillator.rhs(t, y, dydt);
-        // The second component is declared constant (it would be, but for
-        // this): the Jacobian must then leave it out, evaluations counted.
-        dydt[1] = 0.0;
+    fn rhs(&mut self, _t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
         dydt[0] = -y[0] + y[1];
-    }
-    fn stiff(&self, _t: f64, _y: &[f64; 2]) -> bool {
-        true
+        dydt[1] = 0.0;
     }
     fn constant_component(&self, _y: &[f64; 2], index: usize) -> bool {
         index == 1
@@ -295,32 +289,59 @@ impl OdeSystem for StiffSaying {
 }
 
 #[test]
-fn a_system_that_says_it_is_stiff_gets_the_stiff_method_unless_told_otherwise() {
-    // x' = −x + c, c' = 0 from (1, 2): x = 2 − e^(−t).
+fn rodas_leaves_constant_components_out_of_its_jacobian() {
+    // From (1, 2): x = 2 − e^(−t).
     let exact = 2.0 - (-3f64).exp();
-    let mut stiff = Solver::new(Options::dop853().rtol(1e-9).atol(1e-9)).unwrap();
-    let out = stiff
-        .solve(&mut StiffSaying, 0.0, [1.0, 2.0], 3.0, &mut ())
+    let mut solver = Solver::new(Options::rodas().rtol(1e-9).atol(1e-9)).unwrap();
+    let out = solver
+        .solve(&mut WithConstant, 0.0, [1.0, 2.0], 3.0, &mut ())
         .unwrap();
     let steps = out.stats.steps_accepted + out.stats.steps_rejected;
-    // RODAS: per trial step 5 stage evaluations; per accepted step one more
-    // and a Jacobian of the one non-constant component plus ∂f/∂t (2);
-    // the start and HINIT 2.
+    // Per trial step 5 stage evaluations; per accepted step f at its end
+    // and the next step's Jacobian, of the one non-constant component
+    // plus ∂f/∂t (2); the start and HINIT 2.
     let expected = 5 * steps + 3 * out.stats.steps_accepted + 2;
-    eprintln!(
-        "stiff hint: {:?}, expected {expected} evaluations",
+    eprintln!("constant component: {:?}, expected {expected}", out.stats);
+    assert_eq!(out.stats.rhs_evals, expected);
+    assert!((out.y[0] - exact).abs() < 1e-8, "{}", out.y[0]);
+    assert_eq!(out.y[1], 2.0);
+}
+
+/// Prothero & Robinson's y' = λ (y − sin t) + cos t, λ = −1e4, y(0) = 0:
+/// y = sin t, stiff throughout; the system says it may be.
+struct ProtheroRobinson;
+
+impl OdeSystem for ProtheroRobinson {
+    type State = [f64; 1];
+    fn rhs(&mut self, t: f64, y: &[f64; 1], dydt: &mut [f64; 1]) {
+        dydt[0] = -1e4 * (y[0] - t.sin()) + t.cos();
+    }
+    fn stiff(&self, _t: f64, _y: &[f64; 1]) -> bool {
+        true
+    }
+}
+
+#[test]
+fn a_solve_that_may_turn_stiff_switches_to_rodas_when_dop853_finds_it_stiff() {
+    let t_end = 10.0;
+    let options = Options::dop853().rtol(1e-6).atol(1e-6);
+    let mut switching = Solver::new(options).unwrap();
+    let out = switching
+        .solve(&mut ProtheroRobinson, 0.0, [0.0], t_end, &mut ())
+        .unwrap();
+    let mut explicit = Solver::new(options.stiff_method(None)).unwrap();
+    let dop = explicit
+        .solve(&mut ProtheroRobinson, 0.0, [0.0], t_end, &mut ())
+        .unwrap();
+    eprintln!("switching {:?}; DOP853 alone {:?}", out.stats, dop.stats);
+    for y in [out.y[0], dop.y[0]] {
+        assert!((y - t_end.sin()).abs() < 1e-5, "{y} vs {}", t_end.sin());
+    }
+    // DOP853 alone is held to |hλ| ≈ 6 (h ≈ 6e-4: some 16 000 steps).
+    assert!(dop.stats.steps_accepted > 10_000, "{:?}", dop.stats);
+    assert!(
+        out.stats.steps_accepted < dop.stats.steps_accepted / 10,
+        "{:?}",
         out.stats
     );
-    assert_eq!(out.stats.rhs_evals, expected);
-    assert!((out.y[0] - exact).abs() < 1e-7, "{}", out.y[0]);
-    assert_eq!(out.y[1], 2.0);
-    let mut explicit =
-        Solver::new(Options::dop853().rtol(1e-9).atol(1e-9).stiff_method(None)).unwrap();
-    let dop = explicit
-        .solve(&mut StiffSaying, 0.0, [1.0, 2.0], 3.0, &mut ())
-        .unwrap();
-    // DOP853: 12 per accepted step, 11 per rejected, the start and HINIT.
-    let expected = 12 * dop.stats.steps_accepted + 11 * dop.stats.steps_rejected + 2;
-    assert_eq!(dop.stats.rhs_evals, expected);
-    assert!((dop.y[0] - exact).abs() < 1e-8);
 }
