@@ -1,7 +1,10 @@
 //! Criterion bench (issue 10): one whole Calisto flight in 6-DOF, rail →
 //! landing with the drogue and the main parachute, at rtol = atol =
 //! `BENCH_TOLERANCE` (from which on every tolerance gives the apogee to
-//! 3 mm of the 1e-12 run's; BENCHMARKS.md, "6-DOF flight (Calisto)").
+//! 3 mm of the 1e-12 run's; BENCHMARKS.md, "6-DOF flight (Calisto)"), by
+//! DOP853 switching to RODAS under the canopies once Hairer's test finds
+//! the steps held by stability (`VARMASS_CALISTO_EXPLICIT=1`: DOP853
+//! throughout).
 //!
 //! - `calisto/flight`: `simulate` on the built flight (the motor's
 //!   tabulation and the build outside the timed loop; `start` resets the
@@ -33,13 +36,15 @@ use calisto::{BENCH_TOLERANCE, T_END_S};
 /// bench/results/rocketpy/calisto_rocketpy_1.13.json).
 const ROCKETPY_CPU_S: f64 = 1.218;
 
+/// DOP853, switching to RODAS under the canopies (theory (V.81)); with
+/// `VARMASS_CALISTO_EXPLICIT` set, DOP853 throughout.
 fn solver() -> Solver<DynState> {
-    Solver::new(Options::new(
-        Method::Dop853,
-        BENCH_TOLERANCE,
-        BENCH_TOLERANCE,
-    ))
-    .expect("valid options")
+    let options = Options::new(Method::Dop853, BENCH_TOLERANCE, BENCH_TOLERANCE);
+    let options = match std::env::var_os("VARMASS_CALISTO_EXPLICIT") {
+        Some(_) => options.stiff_method(None),
+        None => options,
+    };
+    Solver::new(options).expect("valid options")
 }
 
 fn process_cpu_s() -> f64 {
