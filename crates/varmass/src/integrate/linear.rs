@@ -58,8 +58,8 @@ pub(crate) fn lu_factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
 pub(crate) fn lu_solve(lu: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
     let lu = &lu[..n * n];
     let b = &mut b[..n];
-    for k in 0..n {
-        b.swap(k, pivots[k]);
+    for (k, &pivot_row) in pivots[..n].iter().enumerate() {
+        b.swap(k, pivot_row);
     }
     for i in 1..n {
         let row = &lu[i * n..i * n + i];

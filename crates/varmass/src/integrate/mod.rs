@@ -7,9 +7,11 @@
 //! for stiffness; classical RK4 with a fixed step for teaching and
 //! reference. For stiff problems, the Rosenbrock method RODAS of Hairer &
 //! Wanner, *Solving ODEs II* (2nd ed., 1996), with a finite-difference
-//! Jacobian (theory §10); a system may ask for it per solve
-//! ([`OdeSystem::stiff`], [`Options::stiff_method`]). Every solve reports
-//! its right-hand-side evaluations and accepted and rejected steps.
+//! Jacobian (theory §10); a solve of a system that may turn stiff
+//! ([`OdeSystem::stiff`]) switches to it ([`Options::stiff_method`]) when
+//! Hairer's test finds the explicit steps held by stability. Every solve
+//! reports its right-hand-side evaluations and accepted and rejected
+//! steps.
 //!
 //! Events are zeros of functions g(t, y), located with Brent's method on the
 //! method's continuous extension, or fixed times hit exactly by shortening a

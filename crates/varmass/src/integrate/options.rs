@@ -18,7 +18,7 @@ pub enum Method {
     /// Hairer & Wanner's RODAS, a Rosenbrock method of order 4 with an
     /// embedded 3rd-order estimate, stiffly accurate and L-stable, with its
     /// 3rd-order dense output (HNW II, VI.4, the code `rodas.f`; theory
-    /// §10, (V.76)–(V.80)). Each step solves linear systems with
+    /// §10, (V.77)–(V.82)). Each step solves linear systems with
     /// W = I − hγJ, J a finite-difference Jacobian: for stiff problems.
     Rodas,
 }
@@ -61,7 +61,7 @@ pub enum StepControl {
 /// codes DOP853/DOPRI5): h_new = h / clamp(err^e / err_old^beta / safety,
 /// 1 / max_factor, 1 / min_factor), with e = 1/8 - beta/5 (DOP853) or
 /// 1/5 - 3 beta/4 (DOPRI5). RODAS takes e = 1/4 and beta = 0, and after an
-/// accepted step also Gustafsson's predictive step (V.80), as `rodas.f`.
+/// accepted step also Gustafsson's predictive step (V.82), as `rodas.f`.
 /// Unset fields take the defaults of Hairer's codes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controller {

@@ -1,7 +1,7 @@
 //! RODAS, Hairer & Wanner's Rosenbrock method of order 4(3) (HNW II, VI.4
 //! and the code `rodas.f`, METH = 1): six stages, stiffly accurate and
 //! L-stable, an embedded 3rd-order solution for the error estimate and a
-//! 3rd-order dense output (theory §10, (V.76)–(V.80)).
+//! 3rd-order dense output (theory §10, (V.77)–(V.80), (V.82)).
 //!
 //! The stages are those of `rodas.f`, in the transformed variables
 //! u_i = Σ_j γ_ij k_j that need no product with J:
@@ -60,14 +60,14 @@ const A: [[f64; 5]; 6] = [
         1.221224509226641,
         6.019134481288629,
         12.53708332932087,
-        -0.6878860361058950,
+        -0.687886036105895,
         0.0,
     ],
     [
         1.221224509226641,
         6.019134481288629,
         12.53708332932087,
-        -0.6878860361058950,
+        -0.687886036105895,
         1.0,
     ],
 ];
@@ -87,7 +87,7 @@ const C: [[f64; 5]; 6] = [
         7.496443313967647,
         -10.24680431464352,
         -33.99990352819905,
-        11.70890893206160,
+        11.7089089320616,
         0.0,
     ],
     [
@@ -269,8 +269,7 @@ pub(crate) fn rodas_step<Sys: OdeSystem>(
             // The stage's argument y + Σ a_ij u_j, and f there.
             let ys = w.y_stage.as_mut_slice();
             ys.copy_from_slice(y.as_slice());
-            for j in 0..stage {
-                let a = A[stage][j];
+            for (j, &a) in A[stage][..stage].iter().enumerate() {
                 for (s, u) in ys.iter_mut().zip(w.k[1 + j].as_slice()) {
                     *s += a * u;
                 }
@@ -283,8 +282,8 @@ pub(crate) fn rodas_step<Sys: OdeSystem>(
         let time_weight = TIME_WEIGHTS[stage] * h;
         for (p, &i) in r.active.iter().enumerate() {
             let mut value = f[i] + time_weight * f_t[i];
-            for j in 0..stage {
-                value += C[stage][j] * inverse_h * w.k[1 + j].as_slice()[i];
+            for (j, &c) in C[stage][..stage].iter().enumerate() {
+                value += c * inverse_h * w.k[1 + j].as_slice()[i];
             }
             r.right[p] = value;
         }
@@ -329,10 +328,10 @@ pub(crate) fn rodas_dense<S: State>(w: &Work<S>, dense: &mut Dense<S>) {
     for i in 0..n {
         c0[i] = y1[i] - y0[i];
         let (mut d1, mut d2) = (0.0, 0.0);
-        for j in 0..5 {
+        for (j, (&first, &second)) in DENSE[0].iter().zip(&DENSE[1]).enumerate() {
             let u = w.k[1 + j].as_slice()[i];
-            d1 += DENSE[0][j] * u;
-            d2 += DENSE[1][j] * u;
+            d1 += first * u;
+            d2 += second * u;
         }
         c1[i] = d1;
         c2[i] = d2;

@@ -7,10 +7,11 @@
 //! number of events (and, for RODAS, of a given state dimension), a solve
 //! allocates nothing (the observer may).
 //!
-//! Each solve picks its method from the options and the system's hint
-//! ([`Options::stiff_method`], [`OdeSystem::stiff`]): the explicit
-//! methods step here with `stages.rs`, RODAS with `rodas.rs` (a Jacobian
-//! at each new step's start, W factored for each trial step).
+//! The explicit methods step here with `stages.rs`, RODAS with `rodas.rs`
+//! (a Jacobian at each new step's start, W factored for each trial
+//! step); a solve of a system that may turn stiff ([`OdeSystem::stiff`])
+//! switches from the one to the other ([`Options::stiff_method`]) when
+//! `stiffness.rs` finds it stiff (theory (V.81)).
 
 use super::options::{Method, Options, OptionsError, StepControl};
 use super::outcome::{Outcome, SolveError, Stats, StopReason};
@@ -191,7 +192,7 @@ impl<S: State> Solver<S> {
     /// RODAS's buffers for states like `y` (made once for a dimension,
     /// then kept), readied for a solve from `y`.
     fn ready_rodas<Sys: OdeSystem<State = S>>(slot: &mut Option<Box<RodasWork>>, sys: &Sys, y: &S) {
-        if slot.as_ref().is_none_or(|work| work.dim() != y.dim()) {
+        if slot.as_ref().map_or(true, |work| work.dim() != y.dim()) {
             *slot = Some(Box::new(RodasWork::new(y.dim())));
         }
         if let Some(work) = slot.as_deref_mut() {
@@ -274,7 +275,7 @@ impl<S: State> Solver<S> {
         let mut non_finite_last = false;
         let mut steps: u64 = 0;
         // RODAS: whether the Jacobian is that of (t, y); Gustafsson's
-        // predictive controller's last accepted step and its error (V.80).
+        // predictive controller's last accepted step and its error (V.82).
         if method == Method::Rodas {
             Self::ready_rodas(rodas_work, sys, &y);
         }

@@ -78,7 +78,7 @@ impl StiffnessTest {
             numerator += (f_end[i] - f_stage[i]) * (f_end[i] - f_stage[i]);
             denominator += (y_end[i] - y_stage[i]) * (y_end[i] - y_stage[i]);
         }
-        if !(denominator > 0.0) {
+        if denominator.is_nan() || denominator <= 0.0 {
             return;
         }
         let h_lambda = h.abs() * (numerator / denominator).sqrt();

@@ -125,7 +125,7 @@ fn rodas_solves_robertson_to_1e11_within_the_test_set_reference() {
     let reference = [
         0.2083340149701255e-07,
         0.8333360770334713e-13,
-        0.9999999791665050,
+        0.999999979166505,
     ];
     let mut solver = Solver::new(Options::rodas()).unwrap();
     solver

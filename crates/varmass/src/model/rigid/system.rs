@@ -518,10 +518,10 @@ impl OdeSystem for RigidBodySystem {
     }
 
     /// A held body with nothing flowing (the descents under a canopy,
-    /// [`holds_as_particle`](Self::holds_as_particle), (V.29)) is stiff:
-    /// a canopy's drag relaxes the velocity to the terminal one in a
-    /// fraction of a second while the path changes over tens of seconds
-    /// (theory §10).
+    /// [`holds_as_particle`](Self::holds_as_particle), (V.29)) may turn
+    /// stiff: a canopy's drag relaxes the velocity to the terminal one at
+    /// the rate 2g/v_t, a fraction of a second, while the path changes
+    /// over minutes (theory (V.76)).
     fn stiff(&self, _t: f64, y: &DynState) -> bool {
         self.holds_as_particle(y.as_slice())
     }
