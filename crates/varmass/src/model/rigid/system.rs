@@ -518,7 +518,7 @@ impl OdeSystem for RigidBodySystem {
     }
 
     /// A held body with nothing flowing (the descents under a canopy,
-    /// [`holds_as_particle`](Self::holds_as_particle), (V.29)) may turn
+    /// `holds_as_particle`, (V.29)) may turn
     /// stiff: a canopy's drag relaxes the velocity to the terminal one at
     /// the rate 2g/v_t, a fraction of a second, while the path changes
     /// over minutes (theory (V.76)).
