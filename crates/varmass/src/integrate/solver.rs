@@ -359,6 +359,8 @@ impl<S: State> Solver<S> {
                 Method::Rodas => 5,
             };
             if method == Method::Rodas && !adaptive && !err.is_finite() {
+                // A fixed step cannot retry smaller: W = I − hγJ is
+                // singular at this step (or J not finite).
                 return Err(SolveError::StepSizeTooSmall {
                     t,
                     y,
