@@ -50,7 +50,7 @@ pub enum Command {
     Motor(MotorArgs),
     /// Monte Carlo dispersion: run the scenario for samples of its [[dispersion]].
     #[command(
-        after_help = "Examples:\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000 --seed 7 --threads 2 --out mc-out\n\nEach [[dispersion]] entry of the file draws one of its values (`key`, a dotted path\nsuch as \"parameters.w\") from a distribution. Sample k draws from its own stream\n(ChaCha20 keyed by the seed, stream k), so a seed gives the same table on any number\nof threads. With --out DIR, the folder gets samples.csv (one row per sample: values\ndrawn, failure, events, final state) and mc_summary.json (mean, sd, standard error,\npercentiles 1/5/50/95/99 of every output). A first Ctrl-C keeps the samples done\n(exit code 130)."
+        after_help = "Examples:\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000\n  varmass mc examples/mc-tsiolkovsky.toml --samples 1000 --seed 7 --threads 2 --out mc-out\n\nEach [[dispersion]] entry of the file draws one of its values (`key`, a dotted path\nsuch as \"parameters.w\") from a distribution. Sample k draws from its own stream\n(ChaCha20 keyed by the seed, stream k), so a seed gives the same table on any number\nof threads. With --out DIR, the folder gets samples.csv (one row per sample: values\ndrawn, failure, events, final state) and mc_summary.json (mean, sd, standard error,\npercentiles 1/5/50/95/99 of every output) and the plots mc_histograms, mc_landing\n(a flight's landing points and 1, 2, 3 sigma ellipses) and mc_running_mean, as .svg\nand .png. A first Ctrl-C keeps the samples done\n(exit code 130)."
     )]
     Mc(McArgs),
 }
@@ -69,7 +69,7 @@ pub struct McArgs {
     /// Threads to run the samples on (default: every core).
     #[arg(long, value_name = "T", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads: Option<usize>,
-    /// Write samples.csv and mc_summary.json into this folder.
+    /// Write samples.csv, mc_summary.json and the plots into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print the summary as JSON on stdout instead of text.

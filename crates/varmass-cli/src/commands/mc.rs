@@ -5,9 +5,9 @@
 //! The file is checked first, `[[dispersion]]` included (bad input: exit
 //! 2, at its place, before anything is written), then run once as written
 //! (the nominal run, whose outputs make the table's columns; its failure is
-//! exit 1), then the samples. With `--out DIR`, `samples.csv` and
-//! `mc_summary.json` are written through the same staged folder as `varmass
-//! run --out`. A first Ctrl-C stops the claiming of new samples: those under
+//! exit 1), then the samples. With `--out DIR`, `samples.csv`,
+//! `mc_summary.json` and the plots ([`crate::monte_carlo::plots`]) are
+//! written through the same staged folder as `varmass run --out`. A first Ctrl-C stops the claiming of new samples: those under
 //! way finish, the output of the samples done is written, and the command
 //! exits with code 130.
 
@@ -21,6 +21,7 @@ use crate::dispersion;
 use crate::error::InputError;
 use crate::kinds;
 use crate::monte_carlo::columns::{with_events, Columns};
+use crate::monte_carlo::plots::McPlots;
 use crate::monte_carlo::report::{self, RunFacts, Tally};
 use crate::monte_carlo::runner;
 use crate::monte_carlo::sample::{run_text, SampleContext, Template};
@@ -122,6 +123,10 @@ pub fn mc(args: &McArgs) -> Result<()> {
         }
         None => None,
     };
+    let title = format!("{} ({})", scenario.name, scenario.simulation.kind());
+    let mut plots = staging
+        .as_ref()
+        .map(|_| McPlots::new(&context.columns, &title));
     let mut tally = Tally::new(&context.plan.entries, &context.columns, nominal_cells);
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
@@ -131,6 +136,9 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let interrupted = runner::run(&context, 0..args.samples, threads, |row| {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
+        }
+        if let Some(plots) = &mut plots {
+            plots.add(&row);
         }
         tally.add(&row);
         progress.update(tally.completed);
@@ -151,6 +159,9 @@ pub fn mc(args: &McArgs) -> Result<()> {
         table.finish().context("cannot write samples.csv")?;
         let path = staging.path().join(report::SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
+        if let Some(plots) = &plots {
+            plots.draw(staging.path()).context("cannot draw the plots")?;
+        }
         staging.commit()?;
     }
     let elapsed = started.elapsed().as_secs_f64();

@@ -7,9 +7,13 @@
 //! ([`sample`]). The samples run in parallel and reach the table in index
 //! order ([`runner`]); the table is streamed to `samples.csv` ([`table`])
 //! with the columns of the nominal run ([`columns`]), and the statistics
-//! go to `mc_summary.json` and the text summary ([`report`]).
+//! go to `mc_summary.json` and the text summary ([`report`]); the plots
+//! (histograms, landing ellipses, running mean) are drawn from the rows as
+//! they stream ([`plots`], [`ellipse`]).
 
 pub mod columns;
+pub mod ellipse;
+pub mod plots;
 pub mod report;
 pub mod runner;
 pub mod sample;

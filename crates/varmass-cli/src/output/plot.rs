@@ -231,7 +231,7 @@ pub struct Panel {
 static FONT: Once = Once::new();
 
 /// Registers the embedded font under the family names plotters asks for.
-pub(super) fn register_font() {
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         for family in ["sans-serif", "serif", "monospace"] {
             // The font is embedded and valid; a failure only means no text.
@@ -242,7 +242,7 @@ pub(super) fn register_font() {
     });
 }
 
-pub(super) const LINE: RGBColor = RGBColor(31, 119, 180);
+pub(crate) const LINE: RGBColor = RGBColor(31, 119, 180);
 const EVENT: RGBColor = RGBColor(214, 39, 40);
 const WIDTH: u32 = 1000;
 const PANEL_HEIGHT: u32 = 240;
@@ -279,7 +279,7 @@ pub fn draw(
 }
 
 /// The range of `values`, widened a little (and made non-empty).
-pub(super) fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
     });
@@ -296,7 +296,7 @@ pub(super) fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// A tick's text, with as many decimals as ticks `step` apart need, no
 /// "-0", and scientific notation for very large or small values.
-pub(super) fn tick_label(value: f64, step: f64) -> String {
+pub(crate) fn tick_label(value: f64, step: f64) -> String {
     let step = step.abs();
     if value.abs() <= 1e-9 * step {
         return "0".to_string();

@@ -44,6 +44,12 @@ pub const OUTPUT_FILES: &[&str] = &[
     "thrust.png",
     "samples.csv",
     "mc_summary.json",
+    "mc_histograms.svg",
+    "mc_histograms.png",
+    "mc_landing.svg",
+    "mc_landing.png",
+    "mc_running_mean.svg",
+    "mc_running_mean.png",
 ];
 
 /// The file that marks a folder as a `varmass motor` output.
