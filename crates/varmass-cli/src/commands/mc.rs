@@ -160,7 +160,9 @@ pub fn mc(args: &McArgs) -> Result<()> {
         let path = staging.path().join(report::SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
         if let Some(plots) = &plots {
-            plots.draw(staging.path()).context("cannot draw the plots")?;
+            plots
+                .draw(staging.path())
+                .context("cannot draw the plots")?;
         }
         staging.commit()?;
     }
