@@ -6,10 +6,15 @@
 //! standard errors. The standard error of a mean is σ/√n, of a standard
 //! deviation σ/√(2(n − 1)) (a normal's); the two runs are independent, so a
 //! difference's standard error is the root of the sum of their squares, and
-//! a z of at most 3 is asked. The same run's plots are checked to be
-//! written.
+//! a z of at most 3 is asked. Sharper, flight by flight: the slope of the
+//! landing point's north on the rail's inclination, and of its east on the
+//! heading (least squares, with their standard errors), agree the same
+//! way; RocketPy's flown inclinations are replayed from its seed
+//! (`flown_inclination.csv`, as its inputs log holds a later draw). The same
+//! run's plots are checked to be written.
 
 use std::fs;
+use std::path::Path;
 
 use serde_json::Value;
 
@@ -49,6 +54,61 @@ fn z_scores(a: (f64, f64, f64), b: (f64, f64, f64)) -> (f64, f64) {
     let mean_error = (a.2 * a.2 / a.0 + b.2 * b.2 / b.0).sqrt();
     let sd_error = (a.2 * a.2 / (2.0 * (a.0 - 1.0)) + b.2 * b.2 / (2.0 * (b.0 - 1.0))).sqrt();
     ((a.1 - b.1).abs() / mean_error, (a.2 - b.2).abs() / sd_error)
+}
+
+/// The columns `names` of the CSV file at `path` (no quoted cells), as
+/// numbers, one vector per name.
+fn csv_columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .unwrap_or_else(|| panic!("no column {n} in {}", path.display()))
+        })
+        .collect();
+    let mut columns = vec![Vec::new(); names.len()];
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        for (column, &i) in columns.iter_mut().zip(&at) {
+            column.push(cells[i].parse::<f64>().unwrap());
+        }
+    }
+    columns
+}
+
+/// The least-squares slope of `y` on `x` and its standard error.
+fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|v| (v - mx) * (v - mx)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let b = sxy / sxx;
+    let residuals: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(a, c)| (c - my - b * (a - mx)).powi(2))
+        .sum();
+    (b, (residuals / (n - 2.0) / sxx).sqrt())
+}
+
+#[test]
+fn slope_of_points_on_a_line_is_exact_with_no_error() {
+    let x = [1.0, 2.0, 4.0, 7.0];
+    let y: Vec<f64> = x.iter().map(|v| 3.0 - 2.5 * v).collect();
+    let (b, error) = slope(&x, &y);
+    assert!(
+        (b + 2.5).abs() <= 1e-14 * 2.5 && error <= 1e-14,
+        "{b} {error}"
+    );
+    // Scatter about the line: y = x + (+1, −1, −1, +1) on x = 0, 1, 2, 3
+    // gives the slope 1, residual variance 4/2, Sxx 5: error √(2/5).
+    let (b, error) = slope(&[0.0, 1.0, 2.0, 3.0], &[1.0, 0.0, 1.0, 4.0]);
+    assert!((b - 1.0).abs() <= 1e-14 && (error - 0.4f64.sqrt()).abs() <= 1e-14);
 }
 
 #[test]
@@ -111,6 +171,44 @@ fn calisto_dispersion_agrees_with_rocketpy_monte_carlo_in_apogee_and_landing_poi
             a.1, a.2, a.0, b.1, b.2, b.0
         ));
     }
+    let results = repository().join("bench/results/rocketpy_mc_calisto");
+    let theirs = csv_columns(
+        &results.join("flights.csv"),
+        &["heading", "x_impact", "y_impact"],
+    );
+    let flown = csv_columns(
+        &results.join("flown_inclination.csv"),
+        &["inclination_flown"],
+    );
+    let ours = csv_columns(
+        &out.join("samples.csv"),
+        &[
+            "rocket_flight.rail.inclination",
+            "rocket_flight.rail.heading",
+            "flight.landing.east_m",
+            "flight.landing.north_m",
+        ],
+    );
+    for (what, a, b) in [
+        (
+            "landing north per degree of inclination",
+            slope(&ours[0], &ours[3]),
+            slope(&flown[0], &theirs[2]),
+        ),
+        (
+            "landing east per degree of heading",
+            slope(&ours[1], &ours[2]),
+            slope(&theirs[0], &theirs[1]),
+        ),
+    ] {
+        let z = (a.0 - b.0).abs() / a.1.hypot(b.1);
+        worst = worst.max(z);
+        report.push_str(&format!(
+            "{what}: varmass {:.3} ± {:.3} m, RocketPy {:.3} ± {:.3} m: z {z:.2}\n",
+            a.0, a.1, b.0, b.1
+        ));
+    }
+    eprint!("{report}");
     assert!(
         worst <= MAX_Z,
         "differences beyond {MAX_Z} standard errors:\n{report}"
