@@ -52,6 +52,7 @@ pub const EXAMPLES: &[Example] = &[
     example!("rigid-body-rail"),
     example!("orbit-round-earth"),
     example!("calisto"),
+    example!("mc-calisto"),
     example!("bella-lui"),
     example!("ndrt-2020"),
     example!("valetudo"),
