@@ -7,7 +7,8 @@
 //! (the nominal run, whose outputs make the table's columns; its failure is
 //! exit 1), then the samples. With `--out DIR`, `samples.csv`,
 //! `mc_summary.json` and the plots ([`crate::monte_carlo::plots`]) are
-//! written through the same staged folder as `varmass run --out`. A first Ctrl-C stops the claiming of new samples: those under
+//! written through the same staged folder as `varmass run --out` (a plot
+//! that cannot be drawn is a warning: the table and summary are kept). A first Ctrl-C stops the claiming of new samples: those under
 //! way finish, the output of the samples done is written, and the command
 //! exits with code 130.
 
@@ -160,9 +161,11 @@ pub fn mc(args: &McArgs) -> Result<()> {
         let path = staging.path().join(report::SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
         if let Some(plots) = &plots {
-            plots
-                .draw(staging.path())
-                .context("cannot draw the plots")?;
+            // The table and the summary are the run's product: a plot that
+            // cannot be drawn is reported, and they are kept.
+            if let Err(e) = plots.draw(staging.path()) {
+                console::note(&format!("warning: the plots were not drawn: {e:#}"));
+            }
         }
         staging.commit()?;
     }

@@ -191,15 +191,21 @@ impl McPlots {
                 Measure::Column(i) => value(i),
                 Measure::Distance(i, j) => value(i).hypot(value(j)),
             };
-            if v.is_finite() {
-                series.values.push(v as f32);
+            // A value beyond f32's range (an output of 1e300) is left out
+            // of the histogram rather than binned at infinity.
+            let kept = v as f32;
+            if kept.is_finite() {
+                series.values.push(kept);
             }
         }
         if let Some(landing) = &mut self.landing {
             let (east, north) = (value(landing.east), value(landing.north));
             if east.is_finite() && north.is_finite() {
                 landing.moments.add(east, north);
-                landing.points.push((east as f32, north as f32));
+                let point = (east as f32, north as f32);
+                if point.0.is_finite() && point.1.is_finite() {
+                    landing.points.push(point);
+                }
             }
         }
         if let Some(running) = &mut self.running {
