@@ -55,6 +55,7 @@ pub struct PlaneMoments {
     pub count: u64,
     /// Their mean.
     pub mean: (f64, f64),
+    /// Sums of the products of the offsets from the running mean: xx, xy, yy.
     sums: [f64; 3],
 }
 
@@ -62,13 +63,13 @@ impl PlaneMoments {
     /// Adds the point (x, y).
     pub fn add(&mut self, x: f64, y: f64) {
         self.count += 1;
-        let n = self.count as f64;
-        let (dx, dy) = (x - self.mean.0, y - self.mean.1);
-        self.mean.0 += dx / n;
-        self.mean.1 += dy / n;
-        self.sums[0] += dx * (x - self.mean.0);
-        self.sums[1] += dx * (y - self.mean.1);
-        self.sums[2] += dy * (y - self.mean.1);
+        let count = self.count as f64;
+        let (off_x, off_y) = (x - self.mean.0, y - self.mean.1);
+        self.mean.0 += off_x / count;
+        self.mean.1 += off_y / count;
+        self.sums[0] += off_x * (x - self.mean.0);
+        self.sums[1] += off_x * (y - self.mean.1);
+        self.sums[2] += off_y * (y - self.mean.1);
     }
 
     /// The sample covariance `[[xx, xy], [xy, yy]]` (divisor n − 1); `None`

@@ -560,3 +560,6 @@ fn draw_running_mean<DB: DrawingBackend>(
         .draw()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;

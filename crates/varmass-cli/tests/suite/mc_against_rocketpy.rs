@@ -83,17 +83,22 @@ fn csv_columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
 
 /// The least-squares slope of `y` on `x` and its standard error.
 fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxx: f64 = x.iter().map(|v| (v - mx) * (v - mx)).sum();
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let b = sxy / sxx;
+    let count = x.len() as f64;
+    let mean_x = x.iter().sum::<f64>() / count;
+    let mean_y = y.iter().sum::<f64>() / count;
+    let squares: f64 = x.iter().map(|v| (v - mean_x).powi(2)).sum();
+    let products: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(u, v)| (u - mean_x) * (v - mean_y))
+        .sum();
+    let slope = products / squares;
     let residuals: f64 = x
         .iter()
         .zip(y)
-        .map(|(a, c)| (c - my - b * (a - mx)).powi(2))
+        .map(|(u, v)| (v - mean_y - slope * (u - mean_x)).powi(2))
         .sum();
-    (b, (residuals / (n - 2.0) / sxx).sqrt())
+    (slope, (residuals / (count - 2.0) / squares).sqrt())
 }
 
 #[test]
