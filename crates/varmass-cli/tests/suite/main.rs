@@ -33,6 +33,7 @@ mod launch_rail_scenarios;
 mod mc_against_rocketpy;
 mod mc_dispersion;
 mod mc_plots;
+mod mc_shards_and_stop_rule;
 mod measured_flights;
 mod message_wording;
 mod model_bridge;
