@@ -8,6 +8,8 @@
 //! for the statistics: the table writes every number's shortest round-trip
 //! digits, so the numbers read are those of the run, and the statistics,
 //! computed in index order as a single run computes them, are its bits.
+//! With `--out`, the plots are drawn from the same rows, so they are the
+//! single run's too.
 
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -18,6 +20,7 @@ use serde_json::Value;
 
 use crate::error::InputError;
 use crate::monte_carlo::columns::{Cell, Columns, Output};
+use crate::monte_carlo::plots::McPlots;
 use crate::monte_carlo::report::{self, InputColumn, McSummary, RunFacts, Tally};
 use crate::monte_carlo::sample::SampleRow;
 use crate::monte_carlo::table::SAMPLES_FILE;
@@ -325,6 +328,7 @@ fn copy_rows(
     next: &mut u64,
     writer: &mut Option<BufWriter<File>>,
     tally: &mut Tally,
+    plots: &mut Option<McPlots>,
 ) -> Result<()> {
     let mut raw = String::new();
     while let Some(cells) = read_record(&mut reader, &mut raw)
@@ -342,6 +346,9 @@ fn copy_rows(
         if let Some(w) = writer {
             w.write_all(raw.as_bytes())
                 .context("cannot write samples.csv")?;
+        }
+        if let Some(plots) = plots {
+            plots.add(&row);
         }
         tally.add(&row)?;
         *next += 1;
@@ -367,8 +374,8 @@ fn copy_rows(
     Ok(())
 }
 
-/// Merges the shards in `dirs`; with `out`, writes the joined table there
-/// (the caller's staged folder). The summary of the single run.
+/// Merges the shards in `dirs`; with `out`, writes the joined table and its
+/// plots there (the caller's staged folder). The summary of the single run.
 pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
     let shards = read_shards(dirs)?;
     let head = &shards[0].summary;
@@ -389,6 +396,12 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
         }
         None => None,
     };
+    let title = format!(
+        "{} ({})",
+        head["scenario"].as_str().unwrap_or(""),
+        head["scenario_kind"].as_str().unwrap_or("")
+    );
+    let mut plots = out.map(|_| McPlots::new(&columns, &title));
     let mut next = 0u64;
     for shard in &shards {
         let (reader, _, own) = open_table(shard)?;
@@ -408,11 +421,18 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
             &mut next,
             &mut writer,
             &mut tally,
+            &mut plots,
         )?;
     }
     if let Some(w) = writer {
         let file = w.into_inner().context("cannot write samples.csv")?;
         file.sync_all().context("cannot write samples.csv")?;
+    }
+    if let (Some(plots), Some(folder)) = (&plots, out) {
+        // As `varmass mc`'s: a plot that cannot be drawn is a warning.
+        if let Err(e) = plots.draw(folder) {
+            crate::console::note(&format!("warning: the plots were not drawn: {e:#}"));
+        }
     }
     let text = |key: &str| head[key].as_str().unwrap_or("").to_string();
     let tolerance = |key: &str| head["tolerance_overrides"][key].as_f64();

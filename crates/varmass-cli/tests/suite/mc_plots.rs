@@ -1,7 +1,8 @@
 //! The plots of `varmass mc --out DIR`: a scenario that is not a flight
 //! gets the histograms of its first outputs and the running mean of the
 //! first, as SVG and PNG, and no landing plot; a second run replaces the
-//! folder, plots included. (A flight's three plots are checked with the
+//! folder, plots included; `mc-merge` of two shards draws the single run's
+//! plots, byte for byte. (A flight's three plots are checked with the
 //! RocketPy comparison, `mc_against_rocketpy`.)
 
 use std::fs;
@@ -42,5 +43,36 @@ fn mc_out_draws_histograms_and_running_mean_of_a_scenario_without_landing() {
         }
         assert!(!out.join("mc_landing.svg").exists());
         assert!(!out.join("mc_landing.png").exists());
+    }
+}
+
+#[test]
+fn mc_merge_of_shards_draws_the_single_runs_plots() {
+    let dir = scratch("mc_plots_merge");
+    let file = example("mc-tsiolkovsky");
+    let file = file.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["mc", file, "--samples", "120", "--seed", "5"];
+        args.extend_from_slice(extra);
+        let ran = varmass_in(&dir, &args);
+        assert_eq!(ran.code, 0, "{extra:?}: {}", ran.stderr);
+    };
+    run(&["--out", "single"]);
+    run(&["--shard", "1/2", "--out", "p1"]);
+    run(&["--shard", "2/2", "--out", "p2"]);
+    let merged = varmass_in(&dir, &["mc-merge", "p1", "p2", "--out", "merged"]);
+    assert_eq!(merged.code, 0, "{}", merged.stderr);
+    for name in [
+        "mc_histograms.svg",
+        "mc_histograms.png",
+        "mc_running_mean.svg",
+        "mc_running_mean.png",
+    ] {
+        let single = fs::read(dir.join("single").join(name)).unwrap();
+        let joined = fs::read(dir.join("merged").join(name)).unwrap();
+        assert!(
+            single == joined,
+            "{name} of the merge differs from the single run's"
+        );
     }
 }
