@@ -8,9 +8,10 @@
 //! The file is checked first, `[[dispersion]]` included (bad input: exit
 //! 2, at its place, before anything is written), then run once as written
 //! (the nominal run, whose outputs make the table's columns; its failure is
-//! exit 1), then the samples. With `--out DIR`, `samples.csv` and
-//! `mc_summary.json` are written through the same staged folder as `varmass
-//! run --out`. A first Ctrl-C stops the claiming of new samples: those under
+//! exit 1), then the samples. With `--out DIR`, `samples.csv`,
+//! `mc_summary.json` and the plots ([`crate::monte_carlo::plots`]) are
+//! written through the same staged folder as `varmass run --out` (a plot
+//! that cannot be drawn is a warning: the table and summary are kept). A first Ctrl-C stops the claiming of new samples: those under
 //! way finish, the output of the samples done is written, and the command
 //! exits with code 130.
 
@@ -24,6 +25,7 @@ use crate::dispersion;
 use crate::error::InputError;
 use crate::kinds;
 use crate::monte_carlo::columns::{with_events, Columns};
+use crate::monte_carlo::plots::McPlots;
 use crate::monte_carlo::report::{self, InputColumn, RunFacts, Tally};
 use crate::monte_carlo::runner::{self, Flow};
 use crate::monte_carlo::sample::{run_document, SampleContext};
@@ -178,6 +180,10 @@ pub fn mc(args: &McArgs) -> Result<()> {
         }
         None => None,
     };
+    let title = format!("{} ({})", scenario.name, scenario.simulation.kind());
+    let mut plots = staging
+        .as_ref()
+        .map(|_| McPlots::new(&context.columns, &title));
     let mut stop = match &args.until_sem {
         Some(rule) => Some(StopCheck::new(rule.clone(), stop_column(args, &context)?)),
         None => None,
@@ -192,6 +198,9 @@ pub fn mc(args: &McArgs) -> Result<()> {
     let ending = runner::run(&context, range.clone(), threads, |row| {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
+        }
+        if let Some(plots) = &mut plots {
+            plots.add(&row);
         }
         tally.add(&row)?;
         progress.update(tally.completed);
@@ -230,6 +239,13 @@ pub fn mc(args: &McArgs) -> Result<()> {
         table.finish().context("cannot write samples.csv")?;
         let path = staging.path().join(report::SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
+        if let Some(plots) = &plots {
+            // The table and the summary are the run's product: a plot that
+            // cannot be drawn is reported, and they are kept.
+            if let Err(e) = plots.draw(staging.path()) {
+                console::note(&format!("warning: the plots were not drawn: {e:#}"));
+            }
+        }
         staging.commit()?;
     }
     let elapsed = started.elapsed().as_secs_f64();

@@ -12,11 +12,15 @@
 //! a quarter of a million values, so memory stays flat). A run may be
 //! one block of the samples ([`shard`]), joined with the others by
 //! `varmass mc-merge` ([`merge`]), and may stop once an output's standard
-//! error is small enough ([`stop_rule`]).
+//! error is small enough ([`stop_rule`]). With `--out`, the plots
+//! (histograms, landing ellipses, running mean) are drawn from the rows as
+//! they stream ([`plots`], [`ellipse`]).
 
 pub mod column_store;
 pub mod columns;
+pub mod ellipse;
 pub mod merge;
+pub mod plots;
 pub mod report;
 pub mod runner;
 pub mod sample;
