@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use varmass::dispersion::{percentile_ranks, RunningMoments, Statistics, PERCENTILES};
 
 /// Values held in memory, over all columns, before they go to files.
-pub const HELD: usize = 1 << 18;
+pub const HELD: usize = 1 << 21;
 
 /// Each column's values, in the order pushed.
 #[derive(Debug)]
