@@ -59,7 +59,10 @@ impl Override {
 /// does not is refused with the nearest existing key suggested, and so is a
 /// key given twice. The new text is not checked here: reading it does, and
 /// places its refusals at the value's line in the file.
-pub fn with_overrides(source: &Source, overrides: &[(String, Override)]) -> Result<Source, InputError> {
+pub fn with_overrides(
+    source: &Source,
+    overrides: &[(String, Override)],
+) -> Result<Source, InputError> {
     if overrides.is_empty() {
         return Ok(source.clone());
     }
@@ -71,9 +74,12 @@ pub fn with_overrides(source: &Source, overrides: &[(String, Override)]) -> Resu
     let mut paths: Vec<String> = Vec::with_capacity(overrides.len());
     for (key, _) in overrides {
         let node = keys::find(&top, key).map_err(|miss| {
-            InputError::without_position(&source.path, format!("override `{key}`: {}", miss.message))
-                .expected(miss.expected)
-                .maybe_help(miss.help)
+            InputError::without_position(
+                &source.path,
+                format!("override `{key}`: {}", miss.message),
+            )
+            .expected(miss.expected)
+            .maybe_help(miss.help)
         })?;
         if matches!(node.value, DeValue::Table(_) | DeValue::Array(_)) {
             return Err(InputError::without_position(
@@ -132,7 +138,11 @@ pub fn run(source: &Source, tolerances: Tolerances, trajectory: bool) -> Result<
 }
 
 /// Runs a scenario already read (see [`run`]).
-pub fn run_scenario(scenario: &mut Scenario, tolerances: Tolerances, trajectory: bool) -> Result<Run> {
+pub fn run_scenario(
+    scenario: &mut Scenario,
+    tolerances: Tolerances,
+    trajectory: bool,
+) -> Result<Run> {
     let settings = run_settings(scenario, tolerances);
     let progress = Progress::new(scenario.simulation.span(), false);
     let mut recorder = Recorder::new(scenario, None, progress)?;

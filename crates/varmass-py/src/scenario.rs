@@ -128,7 +128,11 @@ impl Scenario {
     }
 
     /// This scenario with `overrides` ((key, value) pairs) written in.
-    fn with_overrides(&self, py: Python<'_>, overrides: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Scenario> {
+    fn with_overrides(
+        &self,
+        py: Python<'_>,
+        overrides: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Scenario> {
         let source = overridden(py, &self.source, &overrides)?;
         checked(py, source)
     }

@@ -1,7 +1,7 @@
-//! Solving without the GIL, with Ctrl-C watched: the work runs on a thread
-//! of rayon's global pool (threads that live as long as the process, so the
-//! reader's per-thread caches of parsed formulas serve every later run),
-//! while the calling thread, holding the GIL only for an
+//! Solving without the GIL, with Ctrl-C watched: the work runs on a solver
+//! thread that belongs to the calling Python thread (started on its first
+//! run and kept, so that the reader's per-thread caches of parsed formulas
+//! serve every later run, and a run costs no thread start), while the calling thread, holding the GIL only for an
 //! instant every [`POLL`], asks Python whether a signal is pending
 //! (`PyErr_CheckSignals`, which runs Python's SIGINT handler: a
 //! `KeyboardInterrupt`).
@@ -13,6 +13,7 @@
 //! `interrupt` asks it to claim no new sample, and the samples under way
 //! finish before the exception is raised.
 
+use std::cell::RefCell;
 use std::sync::{mpsc, Mutex, PoisonError};
 use std::time::Duration;
 
@@ -21,7 +22,52 @@ use pyo3::prelude::*;
 /// How often the calling thread looks for a pending signal.
 pub const POLL: Duration = Duration::from_millis(50);
 
-/// Runs `work` on a pool thread without the GIL and returns its result; a
+/// A job for a solver thread.
+type Job = Box<dyn FnOnce() + Send>;
+
+thread_local! {
+    /// The calling thread's solver thread, by the sending end of its jobs
+    /// (dropped with the calling thread, which ends the solver thread).
+    static SOLVER: RefCell<Option<mpsc::Sender<Job>>> = const { RefCell::new(None) };
+}
+
+/// Hands `job` to the calling thread's solver thread, starting one if it
+/// has none (or its last one is gone).
+fn submit(job: Job) -> PyResult<()> {
+    SOLVER.with(|slot| {
+        let mut slot = slot.borrow_mut();
+        let job = match slot.as_ref() {
+            Some(jobs) => match jobs.send(job) {
+                Ok(()) => return Ok(()),
+                Err(mpsc::SendError(job)) => job,
+            },
+            None => job,
+        };
+        let (jobs, queue) = mpsc::channel::<Job>();
+        std::thread::Builder::new()
+            .name("varmass-solver".into())
+            .spawn(move || {
+                for job in queue {
+                    job();
+                }
+            })
+            .map_err(|e| {
+                pyo3::exceptions::PyRuntimeError::new_err(format!("cannot start a thread: {e}"))
+            })?;
+        // A new channel's receiver is alive: the send cannot fail.
+        let _ = jobs.send(job);
+        *slot = Some(jobs);
+        Ok(())
+    })
+}
+
+/// Forgets the calling thread's solver thread (busy with an abandoned
+/// run): the next run starts a new one, and the old one ends after its job.
+fn abandon_solver() {
+    SOLVER.with(|slot| slot.borrow_mut().take());
+}
+
+/// Runs `work` on the solver thread without the GIL and returns its result; a
 /// pending signal's exception (Ctrl-C: `KeyboardInterrupt`) is raised
 /// instead. With `wait_after_interrupt`, `interrupt` is called and the work
 /// is waited for before raising it; without, the work is abandoned.
@@ -49,14 +95,14 @@ where
                 .map_err(|_| mpsc::RecvTimeoutError::Disconnected),
         }
     };
-    rayon::spawn(move || {
-        // A panic (a bug) must not reach rayon, whose default is to abort
-        // the process: caught, it drops the sender, and the caller raises.
+    submit(Box::new(move || {
+        // A panic (a bug) is caught, so that the solver thread lives on: it
+        // drops the sender, and the caller raises.
         if let Ok(result) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)) {
             // The receiver is gone only if the caller was interrupted.
             let _ = sender.send(result);
         }
-    });
+    }))?;
     loop {
         match py.detach(|| wait(Some(POLL))) {
             Ok(result) => return Ok(result),
@@ -70,6 +116,8 @@ where
                     interrupt();
                     if wait_after_interrupt {
                         let _ = py.detach(|| wait(None));
+                    } else {
+                        abandon_solver();
                     }
                     return Err(signal);
                 }
