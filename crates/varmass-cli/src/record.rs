@@ -2,6 +2,13 @@
 //! sample, streams rows to `trajectory.csv`, keeps thinned samples for the
 //! plots, records every event with its state, and moves the progress bar.
 //! At the end it writes the folder's files and builds the [`Summary`].
+//!
+//! A recorder [for the table's outputs](Recorder::for_outputs) (`varmass
+//! mc`'s samples) keeps only what [`outputs`](crate::monte_carlo::columns::outputs)
+//! reads of the summary: the events' times and states (not their
+//! diagnostics), the final entry, the kind's report as JSON (not its text)
+//! and the counts. The run itself is the same: it samples as `varmass run`
+//! does, so the solve takes the same steps.
 
 use std::path::Path;
 
@@ -58,6 +65,8 @@ pub struct Recorder {
     progress: Progress,
     /// Time of the last sample written.
     last_t: Option<f64>,
+    /// Only what the table's outputs read (module docs).
+    lean: bool,
 }
 
 impl Recorder {
@@ -127,7 +136,16 @@ impl Recorder {
             initial: None,
             progress,
             last_t: None,
+            lean: false,
         })
+    }
+
+    /// A recorder that keeps only what the table's outputs read of the
+    /// summary (module docs), writing nothing.
+    pub fn for_outputs(scenario: &Scenario, progress: Progress) -> Result<Self> {
+        let mut recorder = Self::new(scenario, None, progress)?;
+        recorder.lean = true;
+        Ok(recorder)
     }
 
     /// Evaluates the diagnostics at (t, state) with the model's
@@ -157,20 +175,23 @@ impl Recorder {
     }
 
     /// Builds the summary of the run that ended with `end`.
+    ///
+    /// A recorder [for the table's outputs](Self::for_outputs) hands over
+    /// its events (once) and leaves out the notes, the text and the
+    /// warnings.
     pub fn summary(&mut self, scenario: &Scenario, end: &RunEnd) -> Summary {
         self.diagnose(end.t, &end.state, &end.quantities);
-        let all: Vec<Quantity> = self
-            .variables
-            .iter()
-            .chain(&self.diagnostic_quantities)
-            .cloned()
-            .collect();
+        let events = if self.lean {
+            std::mem::take(&mut self.events)
+        } else {
+            self.events.clone()
+        };
         let mut summary = Summary {
             scenario: scenario.name.clone(),
             kind: scenario.simulation.kind().to_string(),
-            units: summary::units(&all),
+            units: summary::units(self.variables.iter().chain(&self.diagnostic_quantities)),
             initial: self.initial.clone(),
-            events: self.events.clone(),
+            events,
             end: FinalEntry {
                 t: end.t,
                 stop: end.stop.clone(),
@@ -191,13 +212,20 @@ impl Recorder {
             report: serde_json::Map::new(),
             report_text: Vec::new(),
             warnings: Vec::new(),
-            text_hidden: self
-                .quantities
-                .iter()
-                .map(|q| q.name.clone())
-                .filter(|n| !TEXT_QUANTITIES.contains(&n.as_str()))
-                .collect(),
+            text_hidden: Vec::new(),
         };
+        if self.lean {
+            if let Some((name, json)) = scenario.simulation.report_json() {
+                summary.report.insert(name, json);
+            }
+            return summary;
+        }
+        summary.text_hidden = self
+            .quantities
+            .iter()
+            .map(|q| q.name.clone())
+            .filter(|n| !TEXT_QUANTITIES.contains(&n.as_str()))
+            .collect();
         summary.notes = scenario.simulation.notes(&summary);
         if let Some(report) = scenario.simulation.report() {
             summary.report.insert(report.name, report.json);
@@ -289,7 +317,7 @@ impl RunObserver for Recorder {
 
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.progress.update(t);
-        if self.initial.is_none() {
+        if self.initial.is_none() && !self.lean {
             // The start (once per run: not in the step loop's steady state).
             self.diagnose(t, state, quantities);
             self.initial = Some(InitialEntry {
@@ -331,12 +359,17 @@ impl RunObserver for Recorder {
         let mut state = state.to_vec();
         settle_round_off_masses(&self.variables, &mut state);
         let state = state.as_slice();
-        self.diagnose(t, state, quantities);
+        let diagnostics = if self.lean {
+            summary::Values::new()
+        } else {
+            self.diagnose(t, state, quantities);
+            summary::values(&self.diagnostic_quantities, &self.diagnostic_values)
+        };
         self.events.push(EventEntry {
             name: name.to_string(),
             t,
             state: summary::values(&self.variables, state),
-            diagnostics: summary::values(&self.diagnostic_quantities, &self.diagnostic_values),
+            diagnostics,
         });
     }
 }

@@ -156,6 +156,11 @@ pub trait Simulation {
     fn report(&self) -> Option<crate::output::summary::KindReport> {
         None
     }
+    /// The name and JSON of [`report`](Self::report) alone (what the
+    /// Monte Carlo table reads), which a kind may build without the text.
+    fn report_json(&self) -> Option<(String, serde_json::Value)> {
+        self.report().map(|r| (r.name, r.json))
+    }
     /// Runs from the initial state, reporting to `observer`. The model's
     /// systems include `events` after their own events.
     fn run(

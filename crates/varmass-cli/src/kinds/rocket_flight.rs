@@ -241,6 +241,13 @@ impl Simulation for RocketFlightSimulation {
         self.last.as_ref().map(report::report)
     }
 
+    /// The `flight` object alone, without its text lines.
+    fn report_json(&self) -> Option<(String, serde_json::Value)> {
+        self.last
+            .as_ref()
+            .map(|summary| ("flight".to_string(), report::to_json(summary)))
+    }
+
     fn run(
         &mut self,
         settings: &RunSettings,

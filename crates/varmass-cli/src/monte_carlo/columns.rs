@@ -188,12 +188,27 @@ impl Columns {
     }
 
     /// `outputs` laid out in the columns; the names that have no column.
+    ///
+    /// A sample's outputs come in the columns' order but for the columns
+    /// it lacks, so each name is first compared with the column after the
+    /// last one placed, and looked up only when it is not that one (the
+    /// names of the columns are distinct: the same column either way).
     pub fn place(&self, outputs: Vec<Output>) -> (Vec<Cell>, Vec<String>) {
-        let mut cells = vec![Cell::Empty; self.list.len()];
+        let mut cells: Vec<Cell> = std::iter::repeat_with(|| Cell::Empty)
+            .take(self.list.len())
+            .collect();
         let mut unlisted = Vec::new();
+        let mut next = 0;
         for (name, _, cell) in outputs {
-            match self.index.get(&name) {
-                Some(&i) => cells[i] = cell,
+            let column = match self.list.get(next) {
+                Some((column, _)) if *column == name => Some(next),
+                _ => self.index.get(&name).copied(),
+            };
+            match column {
+                Some(i) => {
+                    cells[i] = cell;
+                    next = i + 1;
+                }
                 None => unlisted.push(name),
             }
         }

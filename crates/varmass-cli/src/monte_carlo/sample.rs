@@ -210,7 +210,7 @@ pub fn run_document(
     let settings = run_settings(&scenario, tolerances);
     let progress = Progress::new(scenario.simulation.span(), false);
     let mut recorder =
-        Recorder::new(&scenario, None, progress).map_err(|e| format!("cannot record: {e:#}"))?;
+        Recorder::for_outputs(&scenario, progress).map_err(|e| format!("cannot record: {e:#}"))?;
     let end = scenario
         .simulation
         .run(&settings, &scenario.events, &mut recorder)

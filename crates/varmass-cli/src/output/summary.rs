@@ -173,11 +173,11 @@ fn number(v: f64) -> Value {
 }
 
 /// The units object: `t`, then each quantity.
-pub fn units(quantities: &[Quantity]) -> Map<String, Value> {
+pub fn units<'q>(quantities: impl IntoIterator<Item = &'q Quantity>) -> Map<String, Value> {
     std::iter::once(("t".to_string(), Value::String("s".into())))
         .chain(
             quantities
-                .iter()
+                .into_iter()
                 .map(|q| (q.name.clone(), Value::String(q.unit.clone()))),
         )
         .collect()
