@@ -293,19 +293,49 @@ pub fn read_drag_curve(node: &Node<'_>) -> Result<DragCurve> {
     DragCurve::table(points).map_err(|e| source.error(end, format!("not a drag curve: {e}")))
 }
 
+/// A file of pairs as read: its source and its points.
+type Pairs = (Source, Vec<(f64, f64)>);
+
+/// At most this many files of pairs are kept per thread.
+const PAIRS_KEPT: usize = 16;
+
+thread_local! {
+    /// The files of pairs read on this thread with their points: every
+    /// sample of a Monte Carlo reads the same drag curves, whose parse was
+    /// about 0.5 M instructions of a Calisto sample's 19 M. A file is
+    /// parsed again when its path or its text is not one read before, so
+    /// the points are always those of the text read now.
+    static PAIRS: std::cell::RefCell<Vec<Pairs>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The (x, y) lines of the two-column CSV file named at `node` (a header
 /// line first is skipped; `#` starts a comment line), with the file's
 /// source for errors at a line of it.
-fn read_pairs(
-    node: &Node<'_>,
-    what: &str,
-    expected: &str,
-    line_form: &str,
-) -> Result<(Source, Vec<(f64, f64)>)> {
+fn read_pairs(node: &Node<'_>, what: &str, expected: &str, line_form: &str) -> Result<Pairs> {
     let path = laws::file_path(node, what, expected)?;
     let text = std::fs::read_to_string(&path)
         .map_err(|e| node.error(format!("cannot read the {what} `{}`: {e}", path.display())))?;
-    let source = Source::new(&path, text);
+    let read_before = PAIRS.with_borrow(|files| {
+        files
+            .iter()
+            .find(|(source, _)| source.path == path && source.text == text)
+            .cloned()
+    });
+    if let Some(pairs) = read_before {
+        return Ok(pairs);
+    }
+    let (source, points) = parse_pairs(Source::new(&path, text), line_form)?;
+    PAIRS.with_borrow_mut(|files| {
+        files.retain(|(kept, _)| kept.path != source.path);
+        if files.len() < PAIRS_KEPT {
+            files.push((source.clone(), points.clone()));
+        }
+    });
+    Ok((source, points))
+}
+
+/// The (x, y) lines of `source` ([`read_pairs`]).
+fn parse_pairs(source: Source, line_form: &str) -> Result<Pairs> {
     let text = source.text.as_str();
     let mut points = Vec::new();
     let mut offset = 0;
