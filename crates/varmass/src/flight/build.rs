@@ -1,7 +1,7 @@
 //! Building a [`RocketFlight`] into a rigid body of variable mass with its
 //! scenario events (theory §9.4, (V.60)–(V.67)).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use super::air::RocketAir;
 use super::report::{flight_report, ReportInputs};
@@ -180,10 +180,16 @@ impl RocketFlight {
     /// The propellant's inertia about its own centre as a function of its
     /// mass, with its derivative (V.61): the grains burnt to the depth that
     /// leaves that mass (V.34), (V.35), the derivative by central
-    /// differences of step 1e-6 m_p0. Both are tabulated once, at
+    /// differences of step 1e-6 m_p0. Both are tabulated at
     /// [`PROPELLANT_INERTIA_NODES`] + 1 evenly spaced masses, and the law
-    /// is their cubic Hermite interpolant and its derivative, so no
-    /// root-find runs in the right-hand side.
+    /// is their cubic Hermite interpolant and its derivative, so no more
+    /// than three root-finds per node run in the right-hand side.
+    ///
+    /// A node is computed the first time the law reads it (and kept, for
+    /// every copy of the model): a flight reads about half of them (a
+    /// Calisto flight at rtol 1e-7, 513 of 1025), and the three root-finds
+    /// of each were the bulk of a flight's build (1.1 M of its 1.7 M
+    /// instructions). A node's value is the same whenever it is computed.
     fn propellant_inertia(&self) -> InertiaLaw {
         let grains = *self.motor.grains();
         let initial = self.motor.propellant_initial_mass_kg();
@@ -196,21 +202,21 @@ impl RocketFlight {
         let h = 1e-6 * initial;
         let n = PROPELLANT_INERTIA_NODES;
         let step = initial / n as f64;
-        // (value, derivative) of (transverse, axial) at each node.
-        let nodes: Vec<([f64; 2], [f64; 2])> = (0..=n)
-            .map(|j| {
-                let m = if j == n { initial } else { j as f64 * step };
-                let (lo, hi) = ((m - h).max(0.0), (m + h).min(initial));
-                let (a, b) = (own(lo), own(hi));
-                let derivative = [(b[0] - a[0]) / (hi - lo), (b[1] - a[1]) / (hi - lo)];
-                (own(m), derivative)
-            })
-            .collect();
+        // (value, derivative) of (transverse, axial) at node j.
+        let node = move |j: usize| {
+            let m = if j == n { initial } else { j as f64 * step };
+            let (lo, hi) = ((m - h).max(0.0), (m + h).min(initial));
+            let (a, b) = (own(lo), own(hi));
+            let derivative = [(b[0] - a[0]) / (hi - lo), (b[1] - a[1]) / (hi - lo)];
+            (own(m), derivative)
+        };
+        let nodes: Vec<OnceLock<([f64; 2], [f64; 2])>> = (0..=n).map(|_| OnceLock::new()).collect();
         InertiaLaw::Custom(Arc::new(move |m: f64| {
             let x = (m / step).clamp(0.0, n as f64);
             let j = (x as usize).min(n - 1);
             let t = x - j as f64;
-            let ((y0, d0), (y1, d1)) = (nodes[j], nodes[j + 1]);
+            let (y0, d0) = *nodes[j].get_or_init(|| node(j));
+            let (y1, d1) = *nodes[j + 1].get_or_init(|| node(j + 1));
             let (t2, t3) = (t * t, t * t * t);
             let (h00, h10, h01, h11) = (
                 2.0 * t3 - 3.0 * t2 + 1.0,
