@@ -197,8 +197,10 @@ pub struct Augmented<M> {
     /// Length of the model's state.
     n: usize,
     integrals: Vec<Integral>,
-    events: Vec<Entry>,
-    quantity_names: Vec<QuantitySpec>,
+    /// Shared by every copy of the model (a phase's snapshot, say): they
+    /// never change after [`Augmented::new`].
+    events: Arc<[Entry]>,
+    quantity_names: Arc<[QuantitySpec]>,
     /// [t, state, integrals, quantities].
     values: Vec<f64>,
     integrands_read_quantities: bool,
@@ -355,8 +357,8 @@ impl<M: Model> Augmented<M> {
             values: vec![0.0; 1 + n + integrals.len() + quantity_names.len()],
             n,
             integrals,
-            events: entries,
-            quantity_names,
+            events: entries.into(),
+            quantity_names: quantity_names.into(),
             integrands_read_quantities,
             followers,
             fired: vec![false; count],

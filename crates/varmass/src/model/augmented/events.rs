@@ -500,7 +500,7 @@ impl<M: Model> Model for Augmented<M> {
     }
 
     fn quantities(&self) -> Vec<QuantitySpec> {
-        self.quantity_names.clone()
+        self.quantity_names.to_vec()
     }
 
     fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {

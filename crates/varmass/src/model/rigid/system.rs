@@ -9,6 +9,8 @@
 //! origin B of body axes, q the attitude (body to inertial, not renormalised
 //! in the state) and ω in body axes.
 
+use std::sync::Arc;
+
 use nalgebra::Unit;
 
 use super::body::{BodyCondition, RigidBody, Support};
@@ -107,9 +109,10 @@ pub struct RigidBodySystem {
     dropped: Vec<bool>,
     /// The forces' and couples' names ([`RigidBody::force_labels`],
     /// [`RigidBody::moment_labels`]).
-    force_labels: Vec<String>,
-    moment_labels: Vec<String>,
-    load_labels: Vec<String>,
+    /// (Shared by every copy of the system: they never change.)
+    force_labels: Arc<[String]>,
+    moment_labels: Arc<[String]>,
+    load_labels: Arc<[String]>,
     /// The factor of each force, then of each couple, then of each load (1 unless an action
     /// scaled it).
     factor: Vec<f64>,
@@ -225,9 +228,9 @@ impl RigidBodySystem {
             active: vec![false; config.streams.len()],
             started_at_s: vec![config.start_time_s; config.streams.len()],
             dropped: vec![false; n],
-            force_labels: config.force_labels(),
-            moment_labels: config.moment_labels(),
-            load_labels: config.load_labels(),
+            force_labels: config.force_labels().into(),
+            moment_labels: config.moment_labels().into(),
+            load_labels: config.load_labels().into(),
             factor: vec![1.0; config.forces.len() + config.moments.len() + config.loads.len()],
             fired: Vec::new(),
             stream_element,

@@ -31,8 +31,8 @@ impl RigidBodySystem {
     fn factor_named(&self, name: &str) -> Result<usize, ModelError> {
         self.force_labels
             .iter()
-            .chain(&self.moment_labels)
-            .chain(&self.load_labels)
+            .chain(self.moment_labels.iter())
+            .chain(self.load_labels.iter())
             .position(|l| l == name)
             .ok_or_else(|| unknown(name))
     }

@@ -84,8 +84,8 @@ impl Model for RigidBodySystem {
         for (factor, label) in self.factor.iter_mut().zip(
             self.force_labels
                 .iter()
-                .chain(&self.moment_labels)
-                .chain(&self.load_labels),
+                .chain(self.moment_labels.iter())
+                .chain(self.load_labels.iter()),
         ) {
             *factor = if self.config.forces_off.contains(label) {
                 0.0

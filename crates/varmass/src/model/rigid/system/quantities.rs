@@ -135,10 +135,10 @@ impl RigidBodySystem {
             push(&mut specs, format!("rate_{name}"), "kg/s");
             push(&mut specs, format!("thrust_{name}"), "N");
         }
-        for label in &self.force_labels {
+        for label in self.force_labels.iter() {
             push(&mut specs, format!("force_{}", identifier(label)), "N");
         }
-        for label in &self.moment_labels {
+        for label in self.moment_labels.iter() {
             push(&mut specs, format!("moment_{}", identifier(label)), "N m");
         }
         for report in &self.config.reports {
