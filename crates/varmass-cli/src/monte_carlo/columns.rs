@@ -44,6 +44,16 @@ impl Cell {
 /// One output of a run: its name, unit and value.
 pub type Output = (String, String, Cell);
 
+/// `a`, `separator` and `b` as one string (what `format!` makes of them,
+/// without its formatting machinery: a sample has ~370 names to make).
+fn joined(a: &str, separator: char, b: &str) -> String {
+    let mut name = String::with_capacity(a.len() + separator.len_utf8() + b.len());
+    name.push_str(a);
+    name.push(separator);
+    name.push_str(b);
+    name
+}
+
 /// A run's outputs, in the order of the module's list.
 pub fn outputs(summary: &Summary) -> Vec<Output> {
     let unit = |name: &str| {
@@ -67,7 +77,7 @@ pub fn outputs(summary: &Summary) -> Vec<Output> {
     let values = |prefix: &str, values: &Values, out: &mut Vec<Output>| {
         for (name, value) in values {
             let cell = value.as_f64().map_or(Cell::Empty, Cell::Number);
-            out.push((format!("{prefix}.{name}"), unit(name), cell));
+            out.push((joined(prefix, '.', name), unit(name), cell));
         }
     };
     for event in &summary.events {
@@ -77,7 +87,7 @@ pub fn outputs(summary: &Summary) -> Vec<Output> {
             1 => event.name.clone(),
             n => format!("{}#{n}", event.name),
         };
-        out.push((format!("{prefix}.t"), "s".into(), Cell::Number(event.t)));
+        out.push((joined(&prefix, '.', "t"), "s".into(), Cell::Number(event.t)));
         values(&prefix, &event.state, &mut out);
     }
     out.push(("final.t".into(), "s".into(), Cell::Number(summary.end.t)));
@@ -140,7 +150,7 @@ fn leaves(path: &str, value: &Value, out: &mut Vec<Output>) {
         }
         Value::Object(map) => {
             for (key, child) in map {
-                leaves(&format!("{path}.{key}"), child, out);
+                leaves(&joined(path, '.', key), child, out);
             }
         }
         Value::Array(items) => {
