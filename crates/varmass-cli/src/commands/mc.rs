@@ -8,7 +8,8 @@
 //! The file is checked first, `[[dispersion]]` included (bad input: exit
 //! 2, at its place, before anything is written), then run once as written
 //! (the nominal run, whose outputs make the table's columns; its failure is
-//! exit 1), then the samples. With `--out DIR`, `samples.csv`,
+//! exit 1), then the samples. With `--out DIR`, `samples.csv` (and
+//! `samples.parquet`, built with the feature `parquet`),
 //! `mc_summary.json` and the plots ([`crate::monte_carlo::plots`]) are
 //! written through the same staged folder as `varmass run --out` (a plot
 //! that cannot be drawn is a warning: the table and summary are kept). A first Ctrl-C stops the claiming of new samples: those under
@@ -25,6 +26,8 @@ use crate::dispersion;
 use crate::error::InputError;
 use crate::kinds;
 use crate::monte_carlo::columns::{with_events, Columns};
+#[cfg(feature = "parquet")]
+use crate::monte_carlo::parquet_table::{ParquetWriter, PARQUET_FILE};
 use crate::monte_carlo::plots::McPlots;
 use crate::monte_carlo::report::{self, InputColumn, RunFacts, Tally};
 use crate::monte_carlo::runner::{self, Flow};
@@ -226,6 +229,15 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
         }
         None => None,
     };
+    #[cfg(feature = "parquet")]
+    let mut parquet = match &staging {
+        Some(s) => Some(ParquetWriter::create(
+            &s.path().join(PARQUET_FILE),
+            &InputColumn::of(&context.plan.entries),
+            &context.columns,
+        )?),
+        None => None,
+    };
     let title = format!("{} ({})", scenario.name, scenario.simulation.kind());
     let mut plots = staging
         .as_ref()
@@ -248,6 +260,10 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
     let ending = runner::run(&context, range.clone(), threads, |row| {
         if let Some(table) = &mut table {
             table.row(&row).context("cannot write samples.csv")?;
+        }
+        #[cfg(feature = "parquet")]
+        if let Some(parquet) = &mut parquet {
+            parquet.row(&row)?;
         }
         if let Some(plots) = &mut plots {
             plots.add(&row);
@@ -287,6 +303,10 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
     let json = serde_json::to_string_pretty(&summary.json)? + "\n";
     if let (Some(staging), Some(table)) = (staging, table) {
         table.finish().context("cannot write samples.csv")?;
+        #[cfg(feature = "parquet")]
+        if let Some(parquet) = parquet {
+            parquet.finish()?;
+        }
         let path = staging.path().join(report::SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
         if let Some(plots) = &plots {

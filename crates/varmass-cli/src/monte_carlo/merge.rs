@@ -9,7 +9,9 @@
 //! digits, so the numbers read are those of the run, and the statistics,
 //! computed in index order as a single run computes them, are its bits.
 //! With `--out`, the plots are drawn from the same rows, so they are the
-//! single run's too.
+//! single run's too; built with the feature `parquet`, `samples.parquet`
+//! is written from them as well (whether or not the shards have one), so
+//! it is the single run's.
 
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -20,6 +22,8 @@ use serde_json::Value;
 
 use crate::error::InputError;
 use crate::monte_carlo::columns::{Cell, Columns, Output};
+#[cfg(feature = "parquet")]
+use crate::monte_carlo::parquet_table::{ParquetWriter, PARQUET_FILE};
 use crate::monte_carlo::plots::McPlots;
 use crate::monte_carlo::report::{self, InputColumn, McSummary, RunFacts, Tally};
 use crate::monte_carlo::sample::SampleRow;
@@ -319,14 +323,52 @@ fn open_table(shard: &ShardDir) -> Result<(BufReader<File>, Vec<String>, String)
     Ok((reader, labels, raw))
 }
 
+/// The merged tables being written: `samples.csv` (the rows' text copied)
+/// and, built with the feature `parquet`, `samples.parquet` (written from
+/// the rows read, whose numbers are the run's bits).
+#[derive(Debug)]
+struct MergedTables {
+    csv: Option<BufWriter<File>>,
+    #[cfg(feature = "parquet")]
+    parquet: Option<ParquetWriter>,
+}
+
+impl MergedTables {
+    fn row(&mut self, raw: &str, row: &SampleRow) -> Result<()> {
+        if let Some(w) = &mut self.csv {
+            w.write_all(raw.as_bytes())
+                .context("cannot write samples.csv")?;
+        }
+        #[cfg(feature = "parquet")]
+        if let Some(parquet) = &mut self.parquet {
+            parquet.row(row)?;
+        }
+        #[cfg(not(feature = "parquet"))]
+        let _ = row;
+        Ok(())
+    }
+
+    fn finish(self) -> Result<()> {
+        if let Some(w) = self.csv {
+            let file = w.into_inner().context("cannot write samples.csv")?;
+            file.sync_all().context("cannot write samples.csv")?;
+        }
+        #[cfg(feature = "parquet")]
+        if let Some(parquet) = self.parquet {
+            parquet.finish()?;
+        }
+        Ok(())
+    }
+}
+
 /// Copies the rows of `shard`'s table (samples `*next..shard.end`) to
-/// `writer` and adds them to `tally`.
+/// `tables` and adds them to `tally`.
 fn copy_rows(
     shard: &ShardDir,
     mut reader: BufReader<File>,
     (inputs, columns): (&[InputColumn], &Columns),
     next: &mut u64,
-    writer: &mut Option<BufWriter<File>>,
+    tables: &mut MergedTables,
     tally: &mut Tally,
     plots: &mut Option<McPlots>,
 ) -> Result<()> {
@@ -343,10 +385,7 @@ fn copy_rows(
                     format!("{SAMPLES_FILE}: the row after sample {} is not sample {expected} of this table", expected.saturating_sub(1)),
                 )
             })?;
-        if let Some(w) = writer {
-            w.write_all(raw.as_bytes())
-                .context("cannot write samples.csv")?;
-        }
+        tables.row(&raw, &row)?;
         if let Some(plots) = plots {
             plots.add(&row);
         }
@@ -383,7 +422,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
     let (_, labels, header) = open_table(&shards[0])?;
     let (columns, nominal) = output_columns(labels.get(2 + inputs.len()..).unwrap_or(&[]), head);
     let mut tally = Tally::new(&inputs, &columns, nominal);
-    let mut writer = match out {
+    let csv = match out {
         Some(folder) => {
             let path = folder.join(SAMPLES_FILE);
             let file =
@@ -395,6 +434,18 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
             Some(writer)
         }
         None => None,
+    };
+    let mut tables = MergedTables {
+        csv,
+        #[cfg(feature = "parquet")]
+        parquet: match out {
+            Some(folder) => Some(ParquetWriter::create(
+                &folder.join(PARQUET_FILE),
+                &inputs,
+                &columns,
+            )?),
+            None => None,
+        },
     };
     let title = format!(
         "{} ({})",
@@ -419,15 +470,12 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<McSummary> {
             reader,
             (&inputs, &columns),
             &mut next,
-            &mut writer,
+            &mut tables,
             &mut tally,
             &mut plots,
         )?;
     }
-    if let Some(w) = writer {
-        let file = w.into_inner().context("cannot write samples.csv")?;
-        file.sync_all().context("cannot write samples.csv")?;
-    }
+    tables.finish()?;
     if let (Some(plots), Some(folder)) = (&plots, out) {
         // As `varmass mc`'s: a plot that cannot be drawn is a warning.
         if let Err(e) = plots.draw(folder) {

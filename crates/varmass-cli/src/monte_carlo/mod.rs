@@ -14,12 +14,16 @@
 //! `varmass mc-merge` ([`merge`]), and may stop once an output's standard
 //! error is small enough ([`stop_rule`]). With `--out`, the plots
 //! (histograms, landing ellipses, running mean) are drawn from the rows as
-//! they stream ([`plots`], [`ellipse`]).
+//! they stream ([`plots`], [`ellipse`]). Built with the cargo feature
+//! `parquet`, the table also goes to `samples.parquet` as it streams
+//! (`parquet_table`).
 
 pub mod column_store;
 pub mod columns;
 pub mod ellipse;
 pub mod merge;
+#[cfg(feature = "parquet")]
+pub mod parquet_table;
 pub mod plots;
 pub mod report;
 pub mod runner;

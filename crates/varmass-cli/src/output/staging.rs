@@ -43,6 +43,9 @@ pub const OUTPUT_FILES: &[&str] = &[
     "thrust.svg",
     "thrust.png",
     "samples.csv",
+    // Written only by a build with the feature `parquet`, but listed in
+    // every build, so any build may replace such a folder.
+    "samples.parquet",
     "mc_summary.json",
     "mc_histograms.svg",
     "mc_histograms.png",

@@ -32,6 +32,8 @@ mod interrupted_runs;
 mod launch_rail_scenarios;
 mod mc_against_rocketpy;
 mod mc_dispersion;
+#[cfg(feature = "parquet")]
+mod mc_parquet;
 mod mc_plots;
 mod mc_shards_and_stop_rule;
 mod measured_flights;
