@@ -27,6 +27,7 @@ use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
 
 use crate::monte_carlo::columns::{Cell, Columns};
 use crate::monte_carlo::report::InputColumn;
@@ -150,8 +151,15 @@ impl ParquetWriter {
             fields.push(field(name, unit, kind(is_number), true));
             numeric.push(is_number);
         }
+        // Dictionary encoding for the text columns only: the numbers are
+        // nearly all distinct, and a dictionary would only cost memory.
+        let mut properties = WriterProperties::builder().set_dictionary_enabled(false);
+        for f in fields.iter().filter(|f| *f.data_type() == DataType::Utf8) {
+            properties = properties
+                .set_column_dictionary_enabled(ColumnPath::new(vec![f.name().clone()]), true);
+        }
         let schema = Arc::new(Schema::new(fields));
-        let properties = WriterProperties::builder()
+        let properties = properties
             .set_compression(Compression::SNAPPY)
             .set_max_row_group_row_count(Some(group_rows))
             .set_created_by(format!("varmass {}", env!("CARGO_PKG_VERSION")))

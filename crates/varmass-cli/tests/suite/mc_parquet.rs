@@ -2,7 +2,8 @@
 //! `samples.parquet` beside `samples.csv`. Read back with the parquet
 //! crate's reader it is the CSV cell for cell (numbers to their bits, an
 //! empty cell null), for `mc-tsiolkovsky` and for a run with failures;
-//! every field carries its unit; merged shards give the single run's file;
+//! every field carries its unit; merged shards give the single run's file,
+//! byte for byte;
 //! the rows go out in row groups of a bounded size as they arrive; a second
 //! run replaces the folder.
 //!
@@ -236,6 +237,9 @@ fn mc_merge_writes_the_single_runs_parquet_from_the_shards() {
     assert_eq!(merged.names, single.names);
     assert_eq!(merged.units, single.units);
     assert_eq!(merged.rows, single.rows);
+    // The same rows through the same writer: the same bytes.
+    let bytes = |folder: &str| fs::read(dir.join(folder).join("samples.parquet")).unwrap();
+    assert!(bytes("merged") == bytes("single"));
 }
 
 #[test]
