@@ -158,7 +158,7 @@ pub fn read(top: &Table<'_>) -> Result<Option<Plan>> {
         let (distribution, parameters, choices) = read.distribution()?;
         let numeric = choices
             .as_ref()
-            .map_or(true, |c| c.iter().all(|choice| choice.number.is_some()));
+            .is_none_or(|c| c.iter().all(|choice| choice.number.is_some()));
         if let Some(correlation) = table.get("correlation") {
             let ct = correlation.table(CORRELATION_KEYS)?;
             let other = ct.required("key", "the `key` of another dispersion entry")?;

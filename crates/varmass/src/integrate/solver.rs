@@ -192,7 +192,7 @@ impl<S: State> Solver<S> {
     /// RODAS's buffers for states like `y` (made once for a dimension,
     /// then kept), readied for a solve from `y`.
     fn ready_rodas<Sys: OdeSystem<State = S>>(slot: &mut Option<Box<RodasWork>>, sys: &Sys, y: &S) {
-        if slot.as_ref().map_or(true, |work| work.dim() != y.dim()) {
+        if slot.as_ref().is_none_or(|work| work.dim() != y.dim()) {
             *slot = Some(Box::new(RodasWork::new(y.dim())));
         }
         if let Some(work) = slot.as_deref_mut() {
