@@ -21,8 +21,8 @@ use crate::monte_carlo::sample::toml_number;
 use crate::output::summary::Summary;
 use crate::progress::Progress;
 use crate::record::Recorder;
-use crate::scenario::reader::{self, Table};
-use crate::scenario::{Scenario, SHARED_SECTIONS};
+use crate::scenario::reader;
+use crate::scenario::Scenario;
 use crate::simulation::Quantity;
 use crate::source::Source;
 
@@ -67,9 +67,7 @@ pub fn with_overrides(
         return Ok(source.clone());
     }
     let root = reader::parse(source)?;
-    let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
-    allowed.extend(kinds::KINDS.iter().map(|k| k.name));
-    let top = Table::root(source, &root, &allowed)?;
+    let top = kinds::top_table(source, &root)?;
     let mut targets = Vec::with_capacity(overrides.len());
     let mut paths: Vec<String> = Vec::with_capacity(overrides.len());
     for (key, _) in overrides {

@@ -38,8 +38,7 @@ use crate::monte_carlo::table::{TableWriter, SAMPLES_FILE};
 use crate::output::interrupt;
 use crate::output::Staging;
 use crate::progress::SampleProgress;
-use crate::scenario::reader::{self, Table};
-use crate::scenario::SHARED_SECTIONS;
+use crate::scenario::reader;
 use crate::source::Source;
 
 /// Whether `value` has the shape of `mc_summary.json`: an object whose
@@ -54,9 +53,7 @@ pub fn is_mc_summary(value: &serde_json::Value) -> bool {
 /// accepted), if it has one.
 pub fn read_dispersion(source: &Source) -> Result<Option<dispersion::Plan>, InputError> {
     let root = reader::parse(source)?;
-    let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
-    allowed.extend(kinds::KINDS.iter().map(|k| k.name));
-    let top = Table::root(source, &root, &allowed)?;
+    let top = kinds::top_table(source, &root)?;
     dispersion::read(&top)
 }
 
@@ -66,9 +63,7 @@ fn scenario_event_names(source: &Source) -> Vec<String> {
     let Ok(root) = reader::parse(source) else {
         return Vec::new();
     };
-    let mut allowed: Vec<&str> = SHARED_SECTIONS.to_vec();
-    allowed.extend(kinds::KINDS.iter().map(|k| k.name));
-    let Ok(top) = Table::root(source, &root, &allowed) else {
+    let Ok(top) = kinds::top_table(source, &root) else {
         return Vec::new();
     };
     let items = top

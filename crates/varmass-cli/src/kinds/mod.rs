@@ -95,6 +95,18 @@ pub fn load_document(
     scenario::read_document(source, root, KINDS)
 }
 
+/// The top table of a parsed scenario file, with the shared sections and
+/// every kind's section allowed (for readers of one part of the file:
+/// `[[dispersion]]`, the `[[events]]`' names, an override's key).
+pub fn top_table<'a>(
+    source: &'a Source,
+    root: &'a toml::Spanned<toml::de::DeTable<'a>>,
+) -> Result<scenario::reader::Table<'a>> {
+    let mut allowed: Vec<&str> = scenario::SHARED_SECTIONS.to_vec();
+    allowed.extend(KINDS.iter().map(|k| k.name));
+    scenario::reader::Table::root(source, root, &allowed)
+}
+
 /// Passes a solve's samples and events on to a [`RunObserver`], naming each
 /// event with `name_of(index)`.
 pub struct ForwardingObserver<'o, 'n, F: Fn(usize) -> &'n str> {
