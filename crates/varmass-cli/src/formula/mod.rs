@@ -42,6 +42,15 @@ type Expression = FlatEx<f64, FloatOpsFactory<f64>, DecimalLiteral>;
 /// Most distinct names one formula may use.
 pub const MAX_NAMES_PER_FORMULA: usize = 32;
 
+/// Longest formula, in bytes. `exmex`'s parse moves its node lists once per
+/// operator it folds, so its time grows with the square of the formula's
+/// length (a sum of 16 000 terms took 1.3 s to check, 100 000 terms ten
+/// minutes); our own tokenizer and lint are linear. Capped here, the parse
+/// of the worst formula measured (`x+0+0…`, 8 kB) takes about 0.1 s, so
+/// reading a file is linear in its length. A longer expression is better
+/// split (its constant parts into `[parameters]`), which the message says.
+pub const MAX_FORMULA_BYTES: usize = 8192;
+
 /// What a name in a [`Namespace`] stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
@@ -354,6 +363,20 @@ impl Formula {
         namespace: &Namespace,
         depth: usize,
     ) -> Result<Self, Problem> {
+        if text.len() > MAX_FORMULA_BYTES {
+            return Err(Problem {
+                span: 0..text.len(),
+                message: format!(
+                    "the formula is {} bytes long; at most {MAX_FORMULA_BYTES} are allowed",
+                    text.len()
+                ),
+                expected: Some(format!("a formula of at most {MAX_FORMULA_BYTES} bytes")),
+                help: Some(
+                    "split it: its constant parts can be `[parameters]` (a parameter may be a formula of others)"
+                        .into(),
+                ),
+            });
+        }
         if depth > conditional::MAX_DEPTH {
             return Err(Problem {
                 span: 0..text.len(),

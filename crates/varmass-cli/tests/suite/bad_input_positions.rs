@@ -232,6 +232,42 @@ fn formula_problems_point_into_the_string() {
     );
 }
 
+/// A formula of `bytes` bytes equal to `-k * x`: the term padded with `+0`.
+fn padded_restoring_force(bytes: usize) -> String {
+    let mut formula = String::from("-k * x");
+    while formula.len() + 2 <= bytes {
+        formula.push_str("+0");
+    }
+    if formula.len() < bytes {
+        formula.insert(0, ' ');
+    }
+    assert_eq!(formula.len(), bytes);
+    formula
+}
+
+#[test]
+fn a_formula_past_the_length_cap_is_refused_and_one_at_it_runs() {
+    // The cap keeps the parse's time (quadratic in `exmex`) bounded, so a
+    // file is read in time linear in its length; a formula at the cap is
+    // still an ordinary formula.
+    let longest = padded_restoring_force(8192);
+    let s = common::run_json_text(
+        "formula-at-cap",
+        &edit("\"-k * x\"", &format!("\"{longest}\"")),
+    );
+    assert!(common::relative(common::number(&s, "/final/state/x"), 2f64.cos()) < 1e-7);
+    let over = padded_restoring_force(8193);
+    refused(
+        &edit("\"-k * x\"", &format!("\"{over}\"")),
+        11,
+        14,
+        &[
+            "in `ode.rhs[1]`: the formula is 8193 bytes long; at most 8192 are allowed",
+            "`[parameters]`",
+        ],
+    );
+}
+
 #[test]
 fn names_kinds_and_shapes() {
     refused(
