@@ -75,8 +75,13 @@ pub fn outputs(summary: &Summary) -> Vec<Output> {
     ];
     let mut seen: HashMap<&str, usize> = HashMap::new();
     let values = |prefix: &str, values: &Values, out: &mut Vec<Output>| {
-        for (name, value) in values {
-            let cell = value.as_f64().map_or(Cell::Empty, Cell::Number);
+        for (name, value) in values.iter() {
+            // A non-finite value is an empty cell, as `null` in the JSON.
+            let cell = if value.is_finite() {
+                Cell::Number(value)
+            } else {
+                Cell::Empty
+            };
             out.push((joined(prefix, '.', name), unit(name), cell));
         }
     };

@@ -27,8 +27,52 @@ use crate::number::format_rounded;
 pub const TEXT_DIGITS: usize = 10;
 use varmass::model::QuantitySpec as Quantity;
 
-/// Values by name, in order.
-pub type Values = Map<String, Value>;
+/// Values by name, in order, kept as numbers: the text summary prints a
+/// non-finite value as it is (`inf`, `-inf`, `NaN`, as the CSV does), and
+/// the JSON writes it as `null` (JSON has no non-finite numbers).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Values(Vec<(String, f64)>);
+
+impl Values {
+    /// No values.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The value named `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.iter()
+            .find_map(|(n, value)| (n == name).then_some(value))
+    }
+
+    /// The names and values, in order.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.0.iter().map(|(name, value)| (name.as_str(), *value))
+    }
+}
+
+impl FromIterator<(String, f64)> for Values {
+    fn from_iter<I: IntoIterator<Item = (String, f64)>>(iter: I) -> Self {
+        Self(iter.into_iter().collect())
+    }
+}
+
+impl Serialize for Values {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap as _;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            // serde_json writes a non-finite f64 as `null`.
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
 
 /// The whole summary.
 #[derive(Debug, Clone, Serialize)]
@@ -108,7 +152,7 @@ pub struct EventEntry {
     /// The state there.
     pub state: Values,
     /// The diagnostics there (absent when the scenario has none).
-    #[serde(skip_serializing_if = "Map::is_empty")]
+    #[serde(skip_serializing_if = "Values::is_empty")]
     pub diagnostics: Values,
 }
 
@@ -120,7 +164,7 @@ pub struct InitialEntry {
     /// The initial state.
     pub state: Values,
     /// The diagnostics there (absent when the scenario has none).
-    #[serde(skip_serializing_if = "Map::is_empty")]
+    #[serde(skip_serializing_if = "Values::is_empty")]
     pub diagnostics: Values,
 }
 
@@ -134,7 +178,7 @@ pub struct FinalEntry {
     /// The final state.
     pub state: Values,
     /// The diagnostics there (absent when the scenario has none).
-    #[serde(skip_serializing_if = "Map::is_empty")]
+    #[serde(skip_serializing_if = "Values::is_empty")]
     pub diagnostics: Values,
 }
 
@@ -164,12 +208,8 @@ pub fn values(quantities: &[Quantity], values: &[f64]) -> Values {
     quantities
         .iter()
         .zip(values)
-        .map(|(q, v)| (q.name.clone(), number(*v)))
+        .map(|(q, v)| (q.name.clone(), *v))
         .collect()
-}
-
-fn number(v: f64) -> Value {
-    serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
 }
 
 /// The units object: `t`, then each quantity.
@@ -193,8 +233,8 @@ impl Summary {
     fn shown(&self, values: &Values) -> Values {
         values
             .iter()
-            .filter(|(name, _)| !self.text_hidden.contains(name))
-            .map(|(name, v)| (name.clone(), v.clone()))
+            .filter(|(name, _)| !self.text_hidden.iter().any(|hidden| hidden == name))
+            .map(|(name, v)| (name.to_string(), v))
             .collect()
     }
 
@@ -211,9 +251,7 @@ impl Summary {
             values
                 .iter()
                 .map(|(name, v)| {
-                    let text = v
-                        .as_f64()
-                        .map_or("NaN".to_string(), |x| format_rounded(x, TEXT_DIGITS));
+                    let text = format_rounded(v, TEXT_DIGITS);
                     format!("{name} = {text}{}", unit_of(name))
                 })
                 .collect::<Vec<_>>()

@@ -154,3 +154,39 @@ fn propellant_left_at_burnout_is_noted() {
     );
     assert!(summary.get("notes").is_none(), "{summary}");
 }
+
+#[test]
+fn non_finite_diagnostics_are_written_as_they_are_in_text_and_csv_and_null_in_json() {
+    let text = r#"[scenario]
+name = "non-finite"
+kind = "ode"
+
+[ode]
+variables = ["x"]
+initial = [1.0]
+rhs = ["-x"]
+span = [0.0, 1.0]
+
+[diagnostics]
+up = { formula = "1 / 0", unit = "1" }
+down = { formula = "-1 / 0", unit = "1" }
+neither = { formula = "0 / 0", unit = "1" }
+"#;
+    let dir = scratch("non-finite");
+    fs::write(dir.join("s.toml"), text).unwrap();
+    let ran = varmass_in(&dir, &["run", "s.toml", "--out", "out"]);
+    assert_eq!(ran.code, 0, "{}", ran.stderr);
+    assert!(
+        ran.stdout
+            .contains("up = inf 1, down = -inf 1, neither = NaN 1"),
+        "{}",
+        ran.stdout
+    );
+    let summary = json(&fs::read_to_string(dir.join("out/summary.json")).unwrap());
+    for name in ["up", "down", "neither"] {
+        assert!(summary["final"]["diagnostics"][name].is_null(), "{name}");
+    }
+    let csv = fs::read_to_string(dir.join("out/trajectory.csv")).unwrap();
+    let first = csv.lines().nth(1).unwrap();
+    assert!(first.ends_with(",inf,-inf,NaN"), "{first}");
+}

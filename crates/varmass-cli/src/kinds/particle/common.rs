@@ -498,10 +498,7 @@ impl Simulation for ParticleSimulation {
                         || (stream.empty_event_name.is_none()
                             && expelled == 1
                             && stream.kind == StreamKind::Expel));
-                let moved = event
-                    .state
-                    .get(&format!("transferred_{}", stream.name))
-                    .and_then(serde_json::Value::as_f64);
+                let moved = event.state.get(&format!("transferred_{}", stream.name));
                 let (true, Some(reservoir), Some(moved)) = (named, stream.reservoir_kg, moved)
                 else {
                     continue;
