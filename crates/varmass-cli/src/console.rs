@@ -23,7 +23,9 @@ impl StdoutError {
 
 impl fmt::Display for StdoutError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "cannot write to standard output: {}", self.0)
+        // The cause is the error's `source`, which the message's chain
+        // prints after this (`: No space left on device`), once.
+        write!(f, "cannot write to standard output")
     }
 }
 

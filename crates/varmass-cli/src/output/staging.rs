@@ -75,7 +75,58 @@ const MAX_SUMMARY_BYTES: u64 = 64 << 20;
 pub struct Staging {
     target: PathBuf,
     temporary: PathBuf,
+    /// The folders above `temporary` that [`Staging::new`] created, the
+    /// outermost first: removed again (if still empty) when the run fails.
+    created: Vec<PathBuf>,
     committed: bool,
+}
+
+/// `target` without its `.` components (`new/.` is `new`, `a/./b` is
+/// `a/b`), so that its last component is the folder's own name; refused
+/// when that name is not a folder's name: `.`, `..`, or a root, and when it
+/// is the current folder or one of its ancestors, which a run cannot
+/// replace from inside.
+fn normalized(target: &Path) -> Result<PathBuf> {
+    use std::path::Component;
+    let normal: PathBuf = target
+        .components()
+        .filter(|c| !matches!(c, Component::CurDir))
+        .collect();
+    let refuse = |why: &str| -> anyhow::Error {
+        InputError::without_position(
+            target,
+            format!("--out names {why}: name the folder to write, such as `out`"),
+        )
+        .into()
+    };
+    match normal.components().next_back() {
+        Some(Component::Normal(_)) => {}
+        None => return Err(refuse("the current folder")),
+        Some(Component::ParentDir) => return Err(refuse("a parent folder")),
+        Some(_) => return Err(refuse("a root folder")),
+    }
+    if let (Ok(folder), Ok(here)) = (normal.canonicalize(), std::env::current_dir()) {
+        if here
+            .canonicalize()
+            .is_ok_and(|here| here.starts_with(&folder))
+        {
+            return Err(refuse("the current folder or one of its parents"));
+        }
+    }
+    Ok(normal)
+}
+
+/// The folders of `path` and above it that do not exist, the outermost
+/// first.
+fn missing_ancestors(path: &Path) -> Vec<PathBuf> {
+    let mut missing: Vec<PathBuf> = path
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    missing.reverse();
+    missing
 }
 
 /// `.NAME.varmass-` beside `target`: the start of its hidden siblings' names.
@@ -274,6 +325,7 @@ impl Staging {
     /// existing `target` must be a folder that [`refusal`] accepts: empty,
     /// or a previous varmass output.
     pub fn new(target: &Path) -> Result<Self> {
+        let target = &normalized(target)?;
         for line in tidy_stale(target) {
             crate::console::note(&format!("note: {line}"));
         }
@@ -309,12 +361,15 @@ impl Staging {
             remove_output(&temporary)
                 .with_context(|| format!("cannot remove {}", temporary.display()))?;
         }
+        let mut created = missing_ancestors(&temporary);
+        created.pop(); // `temporary` itself, removed as the output
         fs::create_dir_all(&temporary)
             .with_context(|| format!("cannot create the output folder {}", temporary.display()))?;
         interrupt::watch(&temporary);
         Ok(Self {
             target: target.to_path_buf(),
             temporary,
+            created,
             committed: false,
         })
     }
@@ -373,6 +428,10 @@ impl Drop for Staging {
         if !self.committed {
             let _ = remove_output(&self.temporary);
             interrupt::forget(&self.temporary);
+            // Only empty folders go: one that got files meanwhile stays.
+            for folder in self.created.iter().rev() {
+                let _ = fs::remove_dir(folder);
+            }
         }
     }
 }

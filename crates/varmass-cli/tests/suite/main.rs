@@ -42,6 +42,7 @@ mod model_bridge;
 mod motor_command;
 mod motor_files;
 mod output_folder_safety;
+mod output_paths;
 mod particle_bad_input;
 mod particle_examples;
 mod particle_options;

@@ -101,5 +101,10 @@ fn full_stdout_fails_with_code_1_and_a_message() {
             "{args:?}: {stderr}"
         );
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr.matches("No space left on device").count(),
+            1,
+            "the cause is said once: {args:?}: {stderr}"
+        );
     }
 }
