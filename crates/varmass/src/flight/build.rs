@@ -179,36 +179,32 @@ impl RocketFlight {
 
     /// The propellant's inertia about its own centre as a function of its
     /// mass, with its derivative (V.61): the grains burnt to the depth that
-    /// leaves that mass (V.34), (V.35), the derivative by central
-    /// differences of step 1e-6 m_p0. Both are tabulated at
+    /// leaves that mass (V.34), (V.35), and its derivative in closed form
+    /// along the regression (V.61). Both are tabulated at
     /// [`PROPELLANT_INERTIA_NODES`] + 1 evenly spaced masses, and the law
     /// is their cubic Hermite interpolant and its derivative, so no more
-    /// than three root-finds per node run in the right-hand side.
+    /// than one root-find per node runs in the right-hand side.
     ///
     /// A node is computed the first time the law reads it (and kept, for
     /// every copy of the model): a flight reads about half of them (a
-    /// Calisto flight at rtol 1e-7, 513 of 1025), and the three root-finds
-    /// of each were the bulk of a flight's build (1.1 M of its 1.7 M
-    /// instructions). A node's value is the same whenever it is computed.
+    /// Calisto flight at rtol 1e-7, 513 of 1025), and their root-finds
+    /// were the bulk of a flight's build (1.1 M of its 1.7 M instructions
+    /// when each node took three, for a central difference). A node's
+    /// value is the same whenever it is computed.
     fn propellant_inertia(&self) -> InertiaLaw {
         let grains = *self.motor.grains();
         let initial = self.motor.propellant_initial_mass_kg();
         let s_max = grains.burnout_depth_m();
-        let own = move |m: f64| {
-            let s = grains.burnt_depth_m(m / initial, 0.0, s_max);
-            let (transverse, axial) = grains.inertia_kg_m2(&grains.state_at_depth(s));
-            [transverse, axial]
-        };
-        let h = 1e-6 * initial;
         let n = PROPELLANT_INERTIA_NODES;
         let step = initial / n as f64;
-        // (value, derivative) of (transverse, axial) at node j.
+        // (value, derivative) of (transverse, axial) at node j: one
+        // root-find of the depth, the derivative in closed form.
         let node = move |j: usize| {
             let m = if j == n { initial } else { j as f64 * step };
-            let (lo, hi) = ((m - h).max(0.0), (m + h).min(initial));
-            let (a, b) = (own(lo), own(hi));
-            let derivative = [(b[0] - a[0]) / (hi - lo), (b[1] - a[1]) / (hi - lo)];
-            (own(m), derivative)
+            let state = grains.state_at_depth(grains.burnt_depth_m(m / initial, 0.0, s_max));
+            let (transverse, axial) = grains.inertia_kg_m2(&state);
+            let (d_transverse, d_axial) = grains.inertia_mass_derivative_m2(&state);
+            ([transverse, axial], [d_transverse, d_axial])
         };
         let nodes: Vec<OnceLock<([f64; 2], [f64; 2])>> = (0..=n).map(|_| OnceLock::new()).collect();
         InertiaLaw::Custom(Arc::new(move |m: f64| {

@@ -213,4 +213,27 @@ impl BatesGrains {
             + grain_mass * self.spacing_sum_m2();
         (transverse, 0.5 * state.mass_kg * radii)
     }
+
+    /// The derivative of [`inertia_kg_m2`](Self::inertia_kg_m2) with
+    /// respect to the propellant mass at `state`, (dI11/dm_p, dI33/dm_p),
+    /// m²: (V.35) differentiated along the regression by the chain rule,
+    /// dI/dm_p = (dI/ds) / (dm_p/ds) with dm_p/ds = −ρ A_b (V.33) and
+    /// dR_i/ds = 1, dh/ds = −2:
+    /// dI11/ds = (dm_p/ds)[(R_o² + R_i²)/4 + h²/12 + Σd²/N] + m_p (R_i/2 − h/3),
+    /// dI33/ds = ½ (dm_p/ds)(R_o² + R_i²) + m_p R_i.
+    /// Zero when no surface burns (A_b = 0, where m_p does not change).
+    pub fn inertia_mass_derivative_m2(&self, state: &GrainState) -> (f64, f64) {
+        let mass_rate = -self.density_kg_m3 * state.burn_area_m2; // dm_p/ds, kg/m
+        if mass_rate == 0.0 {
+            return (0.0, 0.0);
+        }
+        let n = f64::from(self.count);
+        let inner = state.inner_radius_m;
+        let radii = self.outer_radius_m * self.outer_radius_m + inner * inner;
+        let d_transverse = mass_rate
+            * (radii / 4.0 + state.height_m * state.height_m / 12.0 + self.spacing_sum_m2() / n)
+            + state.mass_kg * (inner / 2.0 - state.height_m / 3.0);
+        let d_axial = 0.5 * mass_rate * radii + state.mass_kg * inner;
+        (d_transverse / mass_rate, d_axial / mass_rate)
+    }
 }

@@ -270,6 +270,42 @@ fn grain_inertia_against_hollow_cylinders() {
 }
 
 #[test]
+fn grain_inertia_mass_derivative_matches_a_difference_quotient() {
+    // (V.61): dI/dm_p in closed form along the regression against a central
+    // difference of (V.35) in m_p, each side's depth found by (V.34).
+    let g = CALISTO_GRAINS;
+    let initial = g.initial_mass_kg();
+    let inertia_at = |m: f64| {
+        let s = g.burnt_depth_m(m / initial, 0.0, g.burnout_depth_m());
+        g.inertia_kg_m2(&g.state_at_depth(s))
+    };
+    for fraction in [0.999, 0.9, 0.5, 0.2, 0.03] {
+        let m = fraction * initial;
+        let h = 1e-5 * initial;
+        let (lo, hi) = (inertia_at(m - h), inertia_at(m + h));
+        let quotient = ((hi.0 - lo.0) / (2.0 * h), (hi.1 - lo.1) / (2.0 * h));
+        let s = g.burnt_depth_m(fraction, 0.0, g.burnout_depth_m());
+        let exact = g.inertia_mass_derivative_m2(&g.state_at_depth(s));
+        assert!(
+            close(exact.0, quotient.0, 1e-7),
+            "{fraction}: {exact:?} {quotient:?}"
+        );
+        assert!(
+            close(exact.1, quotient.1, 1e-7),
+            "{fraction}: {exact:?} {quotient:?}"
+        );
+    }
+    // Burnt out by the web (R_i = R_o): I33 = ½ m_p (R_o² + R_i²) → 0 with
+    // slope (R_o² + R_i²)/2 + m_p R_i / (dm_p/ds) = R_o².
+    let end = g.state_at_depth(g.burnout_depth_m());
+    let slope = g.inertia_mass_derivative_m2(&end);
+    assert!(
+        close(slope.1, g.outer_radius_m * g.outer_radius_m, 1e-12),
+        "{slope:?}"
+    );
+}
+
+#[test]
 fn jet_damping_at_the_exit_plane() {
     let motor = calisto();
     let q = motor.mass_flow_kg_s(1.0);
