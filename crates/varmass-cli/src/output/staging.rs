@@ -5,7 +5,8 @@
 //! DIR is replaced only when it is varmass's own output: empty, or holding
 //! nothing but [`OUTPUT_FILES`] with a `summary.json` that parses as a
 //! varmass summary ([`refusal`]). Anything else is refused (exit code 2)
-//! before the run, and nothing is deleted: an old output is taken apart
+//! before the run, as is a DIR whose parent is a file or may not be written
+//! to (the temporary folder cannot be made there), and nothing is deleted: an old output is taken apart
 //! file by file ([`remove_output`]), never with a recursive delete, so a
 //! file that appeared in it meanwhile stops the removal instead of being
 //! lost.
@@ -309,8 +310,29 @@ impl Staging {
             remove_output(&temporary)
                 .with_context(|| format!("cannot remove {}", temporary.display()))?;
         }
-        fs::create_dir_all(&temporary)
-            .with_context(|| format!("cannot create the output folder {}", temporary.display()))?;
+        if let Err(e) = fs::create_dir_all(&temporary) {
+            // A parent that is a file, or that may not be written to, is a bad
+            // `--out` (exit code 2); nothing was written.
+            let bad_argument = matches!(
+                e.kind(),
+                std::io::ErrorKind::PermissionDenied
+                    | std::io::ErrorKind::NotADirectory
+                    | std::io::ErrorKind::ReadOnlyFilesystem
+            );
+            let message = format!(
+                "cannot create the output folder {}: {e}",
+                temporary.display()
+            );
+            return Err(if bad_argument {
+                InputError::without_position(
+                    target,
+                    format!("--out: {message} (its parent must be a folder that can be written to)"),
+                )
+                .into()
+            } else {
+                anyhow::anyhow!(message)
+            });
+        }
         interrupt::watch(&temporary);
         Ok(Self {
             target: target.to_path_buf(),

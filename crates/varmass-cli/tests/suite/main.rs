@@ -29,6 +29,7 @@ mod formula_and_ode_allocation;
 mod formula_conditionals;
 mod input_gaps;
 mod interrupted_runs;
+mod killed_writes;
 mod launch_rail_scenarios;
 mod mc_against_rocketpy;
 mod mc_dispersion;
