@@ -326,7 +326,9 @@ impl Staging {
             return Err(if bad_argument {
                 InputError::without_position(
                     target,
-                    format!("--out: {message} (its parent must be a folder that can be written to)"),
+                    format!(
+                        "--out: {message} (its parent must be a folder that can be written to)"
+                    ),
                 )
                 .into()
             } else {

@@ -362,7 +362,13 @@ pub fn read_document(
         &variable_names,
     )?;
     let options = integrator::read(optional_table("integrator", integrator::KEYS)?)?;
-    let output = outputs::read(optional_table("output", outputs::KEYS)?, simulation.span())?;
+    // The trajectory's columns, as the recorder lays them out.
+    let columns = 1 + simulation.variables().len() + quantities.len() + diagnostics.list.len();
+    let output = outputs::read(
+        optional_table("output", outputs::KEYS)?,
+        simulation.span(),
+        columns,
+    )?;
     if let Some(plot) = &output.plot {
         let known: Vec<&str> = variable_names
             .iter()

@@ -17,6 +17,15 @@ pub const KEYS: &[&str] = &["grid_step", "plot", "plot_formats"];
 /// Most samples a grid may have (its times are held in memory).
 pub const MAX_GRID_POINTS: f64 = 1e7;
 
+/// Most values (samples times columns: `t`, the state, the model's
+/// quantities, the diagnostics) a grid may give over the whole span: about
+/// 400 MB of `trajectory.csv` and seconds of work. Calisto's 67 columns
+/// at `grid_step = 6e-5` (1e7 samples) took 10.6 s to sample without
+/// writing anything (the class of the fuzzers' "hangs"), and wrote 269 MB
+/// with its plots in 4.8 s at `grid_step = 0.001` (3e5 samples flown of
+/// the 6e5 its span allows, now refused: the bound takes the whole span).
+pub const MAX_GRID_VALUES: f64 = 2e7;
+
 /// What `[output]` says.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputSettings {
@@ -42,8 +51,9 @@ impl Default for OutputSettings {
 }
 
 /// Reads `[output]` (absent means the defaults); `span` is the model's time
-/// span, to bound the grid.
-pub fn read(table: Option<Table<'_>>, span: (f64, f64)) -> Result<OutputSettings> {
+/// span and `columns` the trajectory's (`t`, the state, the model's
+/// quantities, the diagnostics), to bound the grid.
+pub fn read(table: Option<Table<'_>>, span: (f64, f64), columns: usize) -> Result<OutputSettings> {
     let mut settings = OutputSettings::default();
     let Some(table) = table else {
         return Ok(settings);
@@ -58,6 +68,18 @@ pub fn read(table: Option<Table<'_>>, span: (f64, f64)) -> Result<OutputSettings
                     crate::number::format_number(step)
                 ))
                 .expected(format!("at most {MAX_GRID_POINTS:e} samples; leave `grid_step` out to sample every step")));
+        }
+        let values = points * columns as f64;
+        if values > MAX_GRID_VALUES {
+            return Err(node
+                .error(format!(
+                    "a grid step of {} s gives {points:.3e} samples of {columns} columns, {values:.3e} values",
+                    crate::number::format_number(step)
+                ))
+                .expected(format!(
+                    "at most {MAX_GRID_VALUES:e} values (a grid step of at least {} s here); leave `grid_step` out to sample every step",
+                    crate::number::format_number((span.1 - span.0).abs() * columns as f64 / MAX_GRID_VALUES)
+                )));
         }
         settings.grid_step_s = Some(step);
     }

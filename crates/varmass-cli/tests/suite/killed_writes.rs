@@ -67,11 +67,21 @@ fn size(path: &Path) -> u64 {
 /// is moved aside (the swap; the poll may miss it).
 const MOMENTS: &[(&str, fn(&Path, &Path) -> bool)] = &[
     ("temporary folder made", |tmp, _| tmp.exists()),
-    ("1 MB of trajectory", |tmp, _| size(&tmp.join("trajectory.csv")) > 1 << 20),
-    ("10 MB of trajectory", |tmp, _| size(&tmp.join("trajectory.csv")) > 10 << 20),
-    ("25 MB of trajectory", |tmp, _| size(&tmp.join("trajectory.csv")) > 25 << 20),
-    ("summary written", |tmp, _| tmp.join("summary.json").exists()),
-    ("a plot written", |tmp, _| tmp.join("plot.svg").exists() || tmp.join("plot.png").exists()),
+    ("1 MB of trajectory", |tmp, _| {
+        size(&tmp.join("trajectory.csv")) > 1 << 20
+    }),
+    ("10 MB of trajectory", |tmp, _| {
+        size(&tmp.join("trajectory.csv")) > 10 << 20
+    }),
+    ("25 MB of trajectory", |tmp, _| {
+        size(&tmp.join("trajectory.csv")) > 25 << 20
+    }),
+    ("summary written", |tmp, _| {
+        tmp.join("summary.json").exists()
+    }),
+    ("a plot written", |tmp, _| {
+        tmp.join("plot.svg").exists() || tmp.join("plot.png").exists()
+    }),
     ("old output moved aside", |_, old| old.exists()),
 ];
 
@@ -87,7 +97,9 @@ fn a_run_killed_at_any_moment_leaves_the_old_output_or_the_new_one() {
     assert_eq!(ran.code, 0, "{}", ran.stderr);
     let old = snapshot(&reference.join("old")).unwrap();
     let new = snapshot(&reference.join("new")).unwrap();
-    assert!(new.iter().any(|(n, b)| n == "trajectory.csv" && b.len() > 27 << 20));
+    assert!(new
+        .iter()
+        .any(|(n, b)| n == "trajectory.csv" && b.len() > 27 << 20));
     assert!(new.iter().any(|(n, _)| n == "plot.png"));
 
     let mut seen = Vec::new();
@@ -122,7 +134,10 @@ fn a_run_killed_at_any_moment_leaves_the_old_output_or_the_new_one() {
         } else if after.as_ref() == Some(&new) {
             "new"
         } else {
-            panic!("killed at `{moment}`: result/ is a mix: {:?}", names(&after))
+            panic!(
+                "killed at `{moment}`: result/ is a mix: {:?}",
+                names(&after)
+            )
         };
         // Killed while writing, the previous output is all there is.
         if killed_running && *moment != "old output moved aside" {

@@ -27,6 +27,7 @@ mod error_key_positions;
 mod event_names;
 mod formula_and_ode_allocation;
 mod formula_conditionals;
+mod grid_size_limits;
 mod input_gaps;
 mod interrupted_runs;
 mod killed_writes;
