@@ -30,9 +30,13 @@ fn main() -> ExitCode {
     }
 }
 
-fn value<T: std::str::FromStr>(args: &mut impl Iterator<Item = String>, flag: &str) -> Result<T, String> {
+fn value<T: std::str::FromStr>(
+    args: &mut impl Iterator<Item = String>,
+    flag: &str,
+) -> Result<T, String> {
     let text = args.next().ok_or(format!("{flag} needs a value"))?;
-    text.parse().map_err(|_| format!("{flag}: bad value `{text}`"))
+    text.parse()
+        .map_err(|_| format!("{flag}: bad value `{text}`"))
 }
 
 fn main_inner() -> Result<ExitCode, String> {
@@ -74,7 +78,8 @@ fn main_inner() -> Result<ExitCode, String> {
         return replay_files(&replay, settings);
     }
     if let Some(dir) = &save {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
     let start = Instant::now();
     let mut save_one = |case: &Case, outcome: &Outcome| {
@@ -97,7 +102,10 @@ fn main_inner() -> Result<ExitCode, String> {
         if let Some(dir) = &save {
             if finding || outcome.is_slow() {
                 let tag = if finding { "finding" } else { "slow" };
-                let path = dir.join(format!("{tag}-seed{seed}-case{}-{}.toml", case.index, case.example));
+                let path = dir.join(format!(
+                    "{tag}-seed{seed}-case{}-{}.toml",
+                    case.index, case.example
+                ));
                 if let Err(e) = std::fs::write(&path, reproducer(seed, case, outcome)) {
                     eprintln!("cannot write {}: {e}", path.display());
                 }
@@ -117,7 +125,8 @@ fn main_inner() -> Result<ExitCode, String> {
 fn replay_files(files: &[PathBuf], settings: Settings) -> Result<ExitCode, String> {
     let mut any = false;
     for file in files {
-        let text = std::fs::read_to_string(file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
         // A reproducer's first line names its example; its files are found there.
         let example = text
             .lines()
@@ -132,8 +141,16 @@ fn replay_files(files: &[PathBuf], settings: Settings) -> Result<ExitCode, Strin
             file.display(),
             outcome.class.name(),
             outcome.elapsed.as_secs_f64(),
-            outcome.class.detail().map(|d| format!("\n  {}", d.lines().next().unwrap_or(""))).unwrap_or_default()
+            outcome
+                .class
+                .detail()
+                .map(|d| format!("\n  {}", d.lines().next().unwrap_or("")))
+                .unwrap_or_default()
         );
     }
-    Ok(if any { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(if any {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }

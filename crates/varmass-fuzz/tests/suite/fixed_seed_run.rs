@@ -45,7 +45,11 @@ fn a_fixed_seed_of_mutated_examples_gives_no_finding() {
     assert_eq!(tally.runs, COUNT);
     // The run reaches past the reader: some cases solve, some fail to solve.
     assert!(tally.count("ok") > COUNT / 10, "{}", tally.to_text());
-    assert!(tally.count("refused (2)") > COUNT / 10, "{}", tally.to_text());
+    assert!(
+        tally.count("refused (2)") > COUNT / 10,
+        "{}",
+        tally.to_text()
+    );
     assert!(tally.count("solver failure (1)") > 0, "{}", tally.to_text());
 }
 
