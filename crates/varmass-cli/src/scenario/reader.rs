@@ -70,19 +70,31 @@ impl<'a> Node<'a> {
         .expected(expected.to_string())
     }
 
-    /// A number (integer or float), finite.
+    /// A number (integer or float), finite. An integer outside the 64-bit
+    /// range is refused (TOML's integers are 64-bit), naming the float that
+    /// would do.
     pub fn number(&self) -> Result<f64> {
         let value = match self.value {
             DeValue::Float(f) => f.as_str().parse::<f64>().ok(),
-            DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
-                .ok()
-                .map(|v| v as f64),
+            DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()) {
+                Ok(v) => Some(v as f64),
+                Err(_) => return Err(self.integer_out_of_range()),
+            },
             _ => return Err(self.wrong_type("a number")),
         };
         match value {
             Some(v) if v.is_finite() => Ok(v),
             _ => Err(self.error(format!("`{}` must be a finite number", self.path))),
         }
+    }
+
+    /// The refusal of an integer outside the 64-bit range.
+    fn integer_out_of_range(&self) -> InputError {
+        self.error(format!(
+            "`{}` is an integer outside the 64-bit range (-9223372036854775808 to 9223372036854775807)",
+            self.path
+        ))
+        .expected("a number in range; write a larger one as a float (`1e20`)")
     }
 
     /// A number > 0.

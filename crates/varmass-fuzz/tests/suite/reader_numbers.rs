@@ -3,7 +3,8 @@
 //! finite f64 written in TOML, shortest round-trip (`{:?}`), in exponent form
 //! (`{:e}`) or with underscores between its digits, reads back to the same
 //! bits; any i64 reads back as `i as f64`; an integer outside i64 is refused
-//! at its place (line 4, column 5) with exit code 2's error.
+//! at its place (line 4, column 5) as such (it was "must be a finite
+//! number" before).
 
 use proptest::prelude::*;
 use varmass_cli::error::InputError;
@@ -80,5 +81,6 @@ proptest! {
     ) {
         let error = read(&i.to_string()).err().ok_or_else(|| TestCaseError::fail(format!("{i} read")))?;
         prop_assert_eq!(error.position, Some(Position { line: 4, column: 5 }), "{}", error);
+        prop_assert!(error.message.contains("integer outside the 64-bit range"), "{}", error);
     }
 }
