@@ -12,7 +12,9 @@
 //!   its start, at every event and at its end, and, for the kinds built
 //!   from the library's models (every kind but `ode`, whose variables are
 //!   the user's), no mass below round-off: a state component named `m` or
-//!   `m_...` is at least −1e-9 times the largest mass magnitude of the run.
+//!   `m_...` is at least −1e-9 times the largest mass magnitude of the run;
+//!   and it did not stop at the library's phase limit (10 000 phases, or
+//!   events re-arming at one instant), which is no right answer.
 //!   Diagnostics and a kind's report may hold NaN (a user's diagnostic may
 //!   divide by zero); they are not checked.
 
@@ -43,6 +45,9 @@ pub enum Class {
     NonFiniteOk(String),
     /// Exit code 0 with a mass below round-off.
     NegativeMass(String),
+    /// Exit code 0 at the library's phase limit (10 000 phases, or events
+    /// that keep re-arming at one instant): not a right answer.
+    PhaseLimitOk(String),
 }
 
 impl Class {
@@ -58,6 +63,7 @@ impl Class {
             Self::BadPosition(_) => "bad position",
             Self::NonFiniteOk(_) => "non-finite ok",
             Self::NegativeMass(_) => "negative mass ok",
+            Self::PhaseLimitOk(_) => "phase limit ok",
         }
     }
 
@@ -65,7 +71,11 @@ impl Class {
     pub fn is_finding(&self) -> bool {
         matches!(
             self,
-            Self::Panic(_) | Self::BadPosition(_) | Self::NonFiniteOk(_) | Self::NegativeMass(_)
+            Self::Panic(_)
+                | Self::BadPosition(_)
+                | Self::NonFiniteOk(_)
+                | Self::NegativeMass(_)
+                | Self::PhaseLimitOk(_)
         )
     }
 
@@ -76,7 +86,8 @@ impl Class {
             | Self::Panic(s)
             | Self::BadPosition(s)
             | Self::NonFiniteOk(s)
-            | Self::NegativeMass(s) => Some(s),
+            | Self::NegativeMass(s)
+            | Self::PhaseLimitOk(s) => Some(s),
             _ => None,
         }
     }
@@ -167,6 +178,13 @@ pub fn classify_summary(summary: &Summary) -> Class {
     let largest = masses.iter().fold(0.0_f64, |a, (_, m)| a.max(m.abs()));
     if let Some((place, m)) = masses.iter().find(|(_, m)| *m < -1e-9 * largest) {
         return Class::NegativeMass(format!("{place} = {m:e} (largest |m| {largest:e})"));
+    }
+    if summary.end.stop == "phase_limit" {
+        return Class::PhaseLimitOk(format!(
+            "stopped at the phase limit at t = {:e} s after {} events",
+            summary.end.t,
+            summary.events.len()
+        ));
     }
     Class::Ok
 }
