@@ -160,7 +160,7 @@ pub fn classify_summary(summary: &Summary) -> Class {
     let library_model = summary.kind != "ode";
     for (place, point) in &points {
         // serde_json writes NaN and infinities as null.
-        if !point.get("t").is_some_and(|t| t.as_f64().is_some()) {
+        if point.get("t").is_none_or(|t| t.as_f64().is_none()) {
             return Class::NonFiniteOk(format!("{place}: t is {:?}", point.get("t")));
         }
         let Some(Value::Object(state)) = point.get("state") else {

@@ -60,12 +60,16 @@ fn size(path: &Path) -> u64 {
     fs::metadata(path).map_or(0, |m| m.len())
 }
 
+/// Whether a moment is reached, from the run's temporary folder and the
+/// place its old output is moved aside to.
+type Reached = fn(&Path, &Path) -> bool;
+
 /// The moments of a kill, each a condition on the run's temporary folder
 /// and DIR's hidden siblings: as soon as the temporary folder exists, with
 /// 1 MB, 10 MB and 25 MB of trajectory written, once the summary is
 /// written (the plots then follow), once a plot is, and once the old output
 /// is moved aside (the swap; the poll may miss it).
-const MOMENTS: &[(&str, fn(&Path, &Path) -> bool)] = &[
+const MOMENTS: &[(&str, Reached)] = &[
     ("temporary folder made", |tmp, _| tmp.exists()),
     ("1 MB of trajectory", |tmp, _| {
         size(&tmp.join("trajectory.csv")) > 1 << 20

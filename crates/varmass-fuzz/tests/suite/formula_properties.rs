@@ -1,10 +1,11 @@
 //! Property tests of the formula parser and evaluator
 //! (`varmass_cli::formula`): random expression trees of numbers, `t`, `x`,
-//! + − * / ^, unary minus and functions, written out fully parenthesized,
-//! compiled and evaluated, agree with the tree evaluated directly in Rust
-//! (relative 1e-12, or both NaN, or the same infinity); any string, and any
-//! string of the characters formulas are made of, compiles or is refused
-//! without a panic, a refusal's place being inside the text.
+//! the operators `+ - * / ^`, unary minus and functions, written out fully
+//! parenthesized, compiled and evaluated, agree with the tree evaluated
+//! directly in Rust (relative 1e-12, or both NaN, or the same infinity);
+//! any string, and any string of the characters formulas are made of,
+//! compiles or is refused without a panic, a refusal's place being inside
+//! the text.
 
 use proptest::prelude::*;
 use varmass_cli::formula::{Formula, Namespace, Role};
