@@ -163,13 +163,28 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// Runs `f` with the panic hook silenced (a fuzzed panic is a result, not
-/// noise on stderr), restoring the previous hook afterwards.
+thread_local! {
+    /// Whether this thread's panics are silenced (see [`quietly`]).
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with the panics of this thread silenced (a fuzzed panic is a
+/// result, not noise on stderr); other threads (tests running beside it)
+/// keep the panic hook they had. The hook is wrapped once, and forwards
+/// every panic of a thread outside `quietly` to the previous hook.
 pub fn quietly<T>(f: impl FnOnce() -> T) -> T {
-    let previous = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    static WRAP: std::sync::Once = std::sync::Once::new();
+    WRAP.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    let was = QUIET.with(|q| q.replace(true));
     let result = std::panic::catch_unwind(AssertUnwindSafe(f));
-    std::panic::set_hook(previous);
+    QUIET.with(|q| q.set(was));
     match result {
         Ok(value) => value,
         Err(payload) => std::panic::resume_unwind(payload),
@@ -245,7 +260,7 @@ impl Tally {
 }
 
 /// Runs cases `0..count` of `seed` on `examples` (all when empty) as
-/// `settings` say, the panic hook silenced; calls `each` after every case.
+/// `settings` say, its panics silenced ([`quietly`]); calls `each` after every case.
 pub fn fuzz(
     seed: u64,
     count: u64,
