@@ -2,7 +2,8 @@
 //! each read, built, described and solved for at most
 //! `varmass_fuzz::MAX_STEPS` steps, with no panic, no refusal without a
 //! position inside the file, and no exit-0 result that is not finite or
-//! whose masses are negative. The longer run is one command (docs/testing.md).
+//! whose masses are negative; then a smaller run with the trajectories kept.
+//! The longer run is one command (docs/testing.md).
 
 use std::time::Instant;
 
@@ -51,6 +52,25 @@ fn a_fixed_seed_of_mutated_examples_gives_no_finding() {
         tally.to_text()
     );
     assert!(tally.count("solver failure (1)") > 0, "{}", tally.to_text());
+}
+
+#[test]
+fn a_fixed_seed_with_the_trajectories_kept_gives_no_finding() {
+    // The rows of trajectory.csv kept in memory (as the Python bindings and
+    // `--out` take them): 5000 cases, 2.9 s.
+    let settings = Settings {
+        trajectory: true,
+        ..Settings::default()
+    };
+    let tally = fuzz(SEED + 1, 5_000, &[], settings, |_, _| {});
+    eprintln!("{}", tally.to_text());
+    let findings: Vec<String> = tally
+        .findings
+        .iter()
+        .map(|(case, outcome)| reproducer(SEED + 1, case, outcome))
+        .collect();
+    assert!(findings.is_empty(), "{}", findings.join("\n\n"));
+    assert!(tally.count("ok") > 500, "{}", tally.to_text());
 }
 
 #[test]
