@@ -72,8 +72,46 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
             }
             end
         }
-        None => 2.0 * launch_speed_m_s / gravity_m_s2,
+        None => {
+            let end = 2.0 * launch_speed_m_s / gravity_m_s2;
+            if !end.is_finite() {
+                let at = table
+                    .get("gravity")
+                    .unwrap_or_else(|| unreachable!("required above"));
+                return Err(at
+                    .error(format!(
+                        "the run's default end, 2 launch_speed / gravity = 2 × {} / {} s, is {} s",
+                        format_number(launch_speed_m_s),
+                        format_number(gravity_m_s2),
+                        format_number(end)
+                    ))
+                    .expected(
+                        "a gravity for which 2 launch_speed / gravity is finite, or `t_end = <s>`",
+                    ));
+            }
+            end
+        }
     };
+    // The body absorbs its own mass of chain in tau = m / (lambda v0): a
+    // transient that short beside the run is below the resolution of its
+    // times (ε t_end), and the answer below any tolerance (the body stops
+    // within tau, at x ~ sqrt(m v0² / (lambda g)), theory §6.2).
+    let absorption_s = body_mass_kg / (chain_density_kg_m * launch_speed_m_s);
+    if !(absorption_s >= f64::EPSILON * end_time_s) {
+        let at = table
+            .get("body_mass")
+            .unwrap_or_else(|| unreachable!("required above"));
+        return Err(at
+            .error(format!(
+                "the body absorbs its own mass of chain in body_mass / (chain_density × launch_speed) = {} s, below the resolution ε × t_end = {} s of the run's times",
+                format_number(absorption_s),
+                format_number(f64::EPSILON * end_time_s)
+            ))
+            .expected(format!(
+                "a body_mass of at least {} kg (ε t_end chain_density launch_speed)",
+                format_number(f64::EPSILON * end_time_s * chain_density_kg_m * launch_speed_m_s)
+            )));
+    }
     let chain_length_m = match table.get("chain_length") {
         Some(node) => {
             places.add("chain_length_m", &node);

@@ -245,6 +245,16 @@ fn read_stages(
                     .expected("masses in kg whose sum is finite"));
             }
         }
+        // The library makes stage k's stream `streams[k]`: its reservoir
+        // is the propellant, its velocity the exhaust, its rate law the burn.
+        places.add_source(&format!("streams[{k}]"), item);
+        places.add_source(&format!("streams[{k}].reservoir_kg"), &propellant_node);
+        if let Some(node) = table.get("name") {
+            places.add_source(&format!("streams[{k}].name"), &node);
+        }
+        if let Some(node) = table.get("isp").or_else(|| table.get("exhaust_speed")) {
+            places.add_source(&format!("streams[{k}].velocity"), &node);
+        }
         let exhaust_speed_m_s = laws::exhaust_speed(&table, context)?;
         let exhaust = match table.get("isp") {
             Some(isp) => Exhaust::SpecificImpulse {
@@ -261,6 +271,16 @@ fn read_stages(
         )?;
         places.add(&format!("stages[{k}].duration_s"), &burn_node);
         places.add(&format!("stages[{k}].burn"), &burn_node);
+        places.add_source(&format!("streams[{k}]"), &burn_node);
+        if let Ok(burn_table) = burn_node.open_table() {
+            // The rate law's parameter: the one key of each law that sets it.
+            for key in ["duration", "alpha", "thrust"] {
+                if let Some(node) = burn_table.get(key) {
+                    places.add_source(&format!("streams[{k}]"), &node);
+                    places.add_source(&format!("stages[{k}].duration_s"), &node);
+                }
+            }
+        }
         let burn = read_burn(&burn_node, context)?;
         if let Burn::Thrust(curve) = &burn {
             let burnt_kg = curve.integral() / exhaust.speed_m_s();

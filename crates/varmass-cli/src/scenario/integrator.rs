@@ -7,15 +7,17 @@
 //! stiff_method = "rodas" # where a model may turn stiff (a rocket under its canopy), the
 //!                        # method it switches to when the explicit one finds it stiff:
 //!                        # "rodas" (default), or the `method` itself to keep it throughout
-//! rtol = 1e-9           # relative tolerance (adaptive methods), > 0
+//! rtol = 1e-9           # relative tolerance (adaptive methods), >= 2.2e-15 (10 ε)
 //! atol = 1e-9           # absolute tolerance, in each variable's unit, > 0
-//! step = 0.01           # fixed step, s (required for rk4; makes any method fixed-step)
+//! step = 0.01           # fixed step, s (required for rk4; makes any method fixed-step), at most the span
 //! max_step = 1.0        # largest step, s
 //! initial_step = 1e-3   # first step, s (default: chosen automatically)
 //! max_steps = 100000    # most steps in one phase
 //! ```
 
-use varmass::integrate::{Method, Options, StepControl};
+use varmass::integrate::{Method, Options, OptionsError, StepControl};
+
+use crate::number::format_number;
 
 use crate::scenario::reader::{Result, Table};
 
@@ -48,8 +50,27 @@ fn method_named(name: &str) -> Method {
 /// users compare with closed forms).
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
-/// Reads `[integrator]` (absent means the defaults).
-pub fn read(table: Option<Table<'_>>) -> Result<Options> {
+/// The key of `[integrator]` that sets the library's option `name` (as
+/// [`OptionsError`] names it), if the file has one.
+fn key_of(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "rtol" => "rtol",
+        "atol" => "atol",
+        "step_s" => "step",
+        "max_step_s" => "max_step",
+        "initial_step_s" => "initial_step",
+        "max_steps" => "max_steps",
+        _ => return None,
+    })
+}
+
+/// Reads `[integrator]` (absent means the defaults). `span` is the run's
+/// (t0, t_end): a fixed step longer than it is refused.
+///
+/// The library's [`Options::validate`] is the one home of the settings'
+/// rules (the tolerance floor rtol >= 10 ε, positive finite steps); its
+/// refusal is reported at the key that set the value.
+pub fn read(table: Option<Table<'_>>, span: (f64, f64)) -> Result<Options> {
     let mut options = Options::new(Method::Dop853, DEFAULT_TOLERANCE, DEFAULT_TOLERANCE);
     let Some(table) = table else {
         return Ok(options);
@@ -98,7 +119,49 @@ pub fn read(table: Option<Table<'_>>) -> Result<Options> {
         options.max_steps = node.count()?;
     }
     if let Err(e) = options.validate() {
-        return Err(table.error(format!("unusable integrator settings: {e}")));
+        let node = match e {
+            OptionsError::NotPositive { name, .. } | OptionsError::OutOfRange { name, .. } => {
+                key_of(name).and_then(|key| table.get(key))
+            }
+            _ => None,
+        };
+        return Err(match (node, e) {
+            (
+                Some(node),
+                OptionsError::OutOfRange {
+                    value, expected, ..
+                },
+            ) => node
+                .error(format!(
+                    "`{}` = {} is out of range",
+                    node.path,
+                    format_number(value)
+                ))
+                .expected(expected),
+            (Some(node), OptionsError::NotPositive { value, .. }) => node
+                .error(format!(
+                    "`{}` must be positive and finite, got {}",
+                    node.path,
+                    format_number(value)
+                ))
+                .expected("a finite number > 0"),
+            _ => table.error(format!("unusable integrator settings: {e}")),
+        });
+    }
+    if let (StepControl::Fixed { step_s }, Some(node)) = (options.step_control, table.get("step")) {
+        let length_s = (span.1 - span.0).abs();
+        if step_s > length_s {
+            return Err(node
+                .error(format!(
+                    "the fixed step {} s is longer than the run's span of {} s: one step would cross it without error control",
+                    format_number(step_s),
+                    format_number(length_s)
+                ))
+                .expected(format!(
+                    "a step of at most {} s (a fixed step has no error estimate: choose it small against the problem's time scales)",
+                    format_number(length_s)
+                )));
+        }
     }
     Ok(options)
 }

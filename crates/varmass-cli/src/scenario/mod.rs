@@ -19,6 +19,7 @@ use varmass::integrate::Options;
 
 use crate::error::did_you_mean;
 use crate::formula::{Formula, Namespace, Role};
+use crate::number::format_number;
 use crate::simulation::{Scope, Simulation, UserEvents};
 use crate::source::Source;
 
@@ -268,6 +269,19 @@ pub fn read_document(
             ))
     })?;
     let mut simulation = (kind.read)(&section.table(kind.keys)?, &context)?;
+    // A kind derives its span from its keys (a chain's 2 v0 / g): one that
+    // is not finite is bad input, which the kind should have placed at its
+    // key; this places it at the section at least.
+    let (t0, t_end) = simulation.span();
+    if !(t0.is_finite() && t_end.is_finite()) {
+        return Err(section
+            .error(format!(
+                "the run's time span, from {} s to {} s, is not finite",
+                format_number(t0),
+                format_number(t_end)
+            ))
+            .expected("a finite start and end time"));
+    }
 
     // The namespace of every scenario formula: t, the model's state, the
     // integrals, then the model's quantities (as `Augmented` lays them out).
@@ -361,7 +375,10 @@ pub fn read_document(
         &namespace,
         &variable_names,
     )?;
-    let options = integrator::read(optional_table("integrator", integrator::KEYS)?)?;
+    let options = integrator::read(
+        optional_table("integrator", integrator::KEYS)?,
+        simulation.span(),
+    )?;
     let output = outputs::read(optional_table("output", outputs::KEYS)?, simulation.span())?;
     if let Some(plot) = &output.plot {
         let known: Vec<&str> = variable_names

@@ -36,7 +36,7 @@ mod state;
 mod stiffness;
 mod system;
 
-pub use options::{Controller, Method, Options, OptionsError, StepControl};
+pub use options::{Controller, Method, Options, OptionsError, StepControl, MIN_RTOL};
 pub use outcome::{Outcome, SolveError, Stats, StopReason};
 pub use solver::Solver;
 pub use state::{CapacityError, DynState, State, DYN_CAPACITY};

@@ -122,7 +122,8 @@ pub struct Options {
     /// Adaptive or fixed steps (default adaptive).
     pub step_control: StepControl,
     /// Relative tolerance, applied to every component unless per-component
-    /// tolerances are set on the solver (default 1e-6).
+    /// tolerances are set on the solver (default 1e-6; at least
+    /// [`MIN_RTOL`] = 10 ε, as Hairer's codes require).
     pub rtol: f64,
     /// Absolute tolerance, in each component's unit (default 1e-6).
     pub atol: f64,
@@ -262,7 +263,7 @@ impl Options {
                 if self.method == Method::Rk4 || self.stiff_method == Some(Method::Rk4) {
                     return Err(OptionsError::NoErrorEstimate);
                 }
-                positive("rtol", self.rtol)?;
+                check_rtol(self.rtol)?;
                 positive("atol", self.atol)?;
             }
             StepControl::Fixed { step_s } => positive("step_s", step_s)?,
@@ -341,6 +342,32 @@ impl Options {
         }
         Ok(())
     }
+}
+
+/// The smallest relative tolerance a solve accepts: 10 ε (ε = 2.2e-16,
+/// [`f64::EPSILON`]), the floor of Hairer's codes (`dop853.f`, `dopri5.f`,
+/// `rodas.f` stop with "TOLERANCES ARE TOO SMALL" when RTOL ≤ 10 UROUND).
+/// A tighter one asks the error control for less than the round-off of
+/// the solution's own digits: the steps shrink until they fail, or the
+/// error norm overflows.
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
+/// Checks a relative tolerance: finite and at least [`MIN_RTOL`].
+pub(crate) fn check_rtol(rtol: f64) -> Result<(), OptionsError> {
+    if !(rtol > 0.0 && rtol.is_finite()) {
+        return Err(OptionsError::NotPositive {
+            name: "rtol",
+            value: rtol,
+        });
+    }
+    if rtol < MIN_RTOL {
+        return Err(OptionsError::OutOfRange {
+            name: "rtol",
+            value: rtol,
+            expected: "rtol >= 2.2e-15 (10 ε: f64 cannot honour a tighter relative tolerance)",
+        });
+    }
+    Ok(())
 }
 
 /// A setting that cannot be used.

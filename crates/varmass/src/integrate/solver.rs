@@ -13,7 +13,7 @@
 //! switches from the one to the other ([`Options::stiff_method`]) when
 //! `stiffness.rs` finds it stiff (theory (V.81)).
 
-use super::options::{Method, Options, OptionsError, StepControl};
+use super::options::{check_rtol, Method, Options, OptionsError, StepControl};
 use super::outcome::{Outcome, SolveError, Stats, StopReason};
 use super::rodas::{self, RodasWork};
 use super::stages::{self, Dense, Work};
@@ -78,7 +78,8 @@ impl<S: State> Solver<S> {
     }
 
     /// Sets per-component relative and absolute tolerances, which replace the
-    /// scalar ones of the options. Each must be positive and finite.
+    /// scalar ones of the options. Each must be positive and finite, and
+    /// each relative one at least [`MIN_RTOL`](super::MIN_RTOL).
     pub fn set_component_tolerances(&mut self, rtol: S, atol: S) -> Result<(), OptionsError> {
         for (name, v) in [("rtol", &rtol), ("atol", &atol)] {
             if v.dim() != rtol.dim() || v.dim() != atol.dim() {
@@ -90,6 +91,9 @@ impl<S: State> Solver<S> {
             if let Some(&bad) = v.as_slice().iter().find(|x| !(**x > 0.0 && x.is_finite())) {
                 return Err(OptionsError::NotPositive { name, value: bad });
             }
+        }
+        for &r in rtol.as_slice() {
+            check_rtol(r)?;
         }
         self.component_tolerances = Some((rtol, atol));
         Ok(())
@@ -330,6 +334,16 @@ impl<S: State> Solver<S> {
                 });
             }
             steps += 1;
+            // Shortened to land on a stop (before the rounding below).
+            let shortened = h_step.abs() < h.abs();
+            if !landing {
+                // The step the time actually advances: t + h rounds to
+                // the grid of |t|'s floating-point numbers, and a step of
+                // exactly t_new − t keeps y consistent with t where
+                // |t| is large against h (x' = 1 from t = 1e12 gains
+                // x = t − t0, not the sum of the unrounded steps).
+                h_step = (t + h_step) - t;
+            }
 
             let err = match method {
                 Method::Dop853 => stages::dop853_step(sys, &mut run.work, t, &y, h_step, adaptive),
@@ -429,7 +443,7 @@ impl<S: State> Solver<S> {
                 if rejected_last {
                     h_new = dir * h_new.abs().min(h_step.abs());
                 }
-                if h_step.abs() < h.abs() {
+                if shortened {
                     // The step was shortened to land on a stop: its small
                     // error says nothing against the step the controller
                     // had chosen, so go on with that one at least.

@@ -169,7 +169,16 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
     if deno <= 0.0 {
         deno = 1.0;
     }
-    h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+    let inverse = 1.0 / (n as f64 * deno);
+    if inverse.is_finite() {
+        h.abs() * err5 * inverse.sqrt()
+    } else {
+        // deno below 1 / f64::MAX (the sums of squares of errors far below
+        // the tolerance, or subnormal): Hairer's 1 / deno overflows and
+        // would reject an exact step as infinitely wrong. The same
+        // quotient, divided instead (err5 <= deno, so it is finite).
+        h.abs() * (err5 / (n as f64 * deno).sqrt())
+    }
 }
 
 /// The stages DOP853's error estimate combines.

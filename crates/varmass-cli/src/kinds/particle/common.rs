@@ -217,8 +217,9 @@ impl Outcomes<'_> {
 pub struct Places {
     default: Range<usize>,
     section: String,
-    /// (library prefix, place, the file's path of that place).
-    entries: Vec<(String, Range<usize>, String)>,
+    /// (library prefix, place, the file's path of that place, whether that
+    /// path names every parameter under the prefix).
+    entries: Vec<(String, Range<usize>, String, bool)>,
 }
 
 impl Places {
@@ -233,8 +234,24 @@ impl Places {
 
     /// The parameter path `prefix` is written at `node`.
     pub fn add(&mut self, prefix: &str, node: &Node<'_>) {
-        self.entries
-            .push((prefix.to_string(), node.span.clone(), node.path.clone()));
+        self.entries.push((
+            prefix.to_string(),
+            node.span.clone(),
+            node.path.clone(),
+            false,
+        ));
+    }
+
+    /// Every parameter under the library's `prefix` is set by the file's
+    /// key at `node` (a rocket's `streams[0].rate_kg_s` is computed from
+    /// its stage's `burn.duration`): refusals name that key.
+    pub fn add_source(&mut self, prefix: &str, node: &Node<'_>) {
+        self.entries.push((
+            prefix.to_string(),
+            node.span.clone(),
+            node.path.clone(),
+            true,
+        ));
     }
 
     /// Each element of the array at `node` is `prefix[i]`.
@@ -254,10 +271,11 @@ impl Places {
         let found = self
             .entries
             .iter()
-            .filter(|(prefix, _, _)| parameter.starts_with(prefix.as_str()))
-            .max_by_key(|(prefix, _, _)| prefix.len());
+            .filter(|(prefix, ..)| parameter.starts_with(prefix.as_str()))
+            .max_by_key(|(prefix, ..)| prefix.len());
         let (span, name) = match found {
-            Some((prefix, span, path)) => (
+            Some((_, span, path, true)) => (span.clone(), path.clone()),
+            Some((prefix, span, path, false)) => (
                 span.clone(),
                 format!(
                     "{path}{}",
