@@ -140,8 +140,8 @@ pub struct RunArgs {
 /// Tolerance overrides shared by `run` and `bench`.
 #[derive(Debug, Args, Clone, Copy)]
 pub struct Tolerances {
-    /// Relative tolerance, replacing the file's (> 0).
-    #[arg(long, value_name = "X", value_parser = positive)]
+    /// Relative tolerance, replacing the file's (>= 2.2e-15, 10 ε).
+    #[arg(long, value_name = "X", value_parser = relative_tolerance)]
     pub rtol: Option<f64>,
     /// Absolute tolerance, replacing the file's (> 0).
     #[arg(long, value_name = "Y", value_parser = positive)]
@@ -179,6 +179,21 @@ pub struct BenchArgs {
 }
 
 /// Parses a positive, finite number.
+/// A relative tolerance the library's solver accepts (its
+/// [`Options::validate`](varmass::integrate::Options::validate) is the
+/// one home of the rule: at least 10 ε).
+fn relative_tolerance(text: &str) -> Result<f64, String> {
+    let rtol = positive(text)?;
+    match varmass::integrate::Options::dop853().rtol(rtol).validate() {
+        Ok(()) => Ok(rtol),
+        Err(varmass::integrate::OptionsError::OutOfRange { expected, .. }) => Err(format!(
+            "{} is out of range: expected {expected}",
+            crate::number::format_number(rtol)
+        )),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 fn positive(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(v) if v > 0.0 && v.is_finite() => Ok(v),

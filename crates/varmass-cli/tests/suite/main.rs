@@ -56,6 +56,7 @@ mod rocket_flight_kind;
 mod round_planet_scenarios;
 mod run_reports;
 mod scenario_actions_and_integrals;
+mod solver_limits;
 mod stdout_errors;
 mod stiff_problems;
 mod stream_switch_actions;

@@ -274,7 +274,24 @@ impl Places {
             .filter(|(prefix, ..)| parameter.starts_with(prefix.as_str()))
             .max_by_key(|(prefix, ..)| prefix.len());
         let (span, name) = match found {
-            Some((_, span, path, true)) => (span.clone(), path.clone()),
+            Some((prefix, span, path, true)) => {
+                // The refused quantity is derived from the key at `path`
+                // (the stream's rate from the burn's duration): name both.
+                let derived =
+                    refusal::file_spelling(parameter[prefix.len()..].trim_start_matches('.'));
+                let message = if derived.is_empty() {
+                    refusal::describe(error, path)
+                } else {
+                    format!(
+                        "`{path}` makes the model's {derived} unusable: {}",
+                        refusal::describe(error, &derived)
+                    )
+                };
+                return source.error(
+                    span.clone(),
+                    format!("the model cannot be built: {message}"),
+                );
+            }
             Some((prefix, span, path, false)) => (
                 span.clone(),
                 format!(
