@@ -46,7 +46,7 @@ pub const VARIANTS: &[&str] = &["exact", "chapter"];
 
 /// Reads `[chain]`.
 pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulation>> {
-    let mut places = Places::new(table);
+    let mut places = Places::new(table, KEYS);
     let mut positive = |key: &str, example: &str, parameter: &str| -> Result<f64> {
         let node = table.required(key, example)?;
         places.add(parameter, &node);

@@ -117,7 +117,7 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
         }
         None => mass_kg,
     };
-    let mut places = Places::new(table);
+    let mut places = Places::new(table, KEYS);
     places.add("mass_kg", &mass_node);
     if let Some(node) = &dry_node {
         places.add("dry_mass_kg", node);

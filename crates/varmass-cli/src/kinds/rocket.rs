@@ -86,7 +86,7 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
     let motion = read_motion(table, context)?;
     let dimension = motion.dimension;
     let namespace = laws::kinematics_namespace(context, dimension, table.span.clone())?;
-    let mut places = Places::new(table);
+    let mut places = Places::new(table, KEYS);
     let payload_mass_kg = match table.get("payload") {
         Some(node) => {
             places.add("payload_mass_kg", &node);

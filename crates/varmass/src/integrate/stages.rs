@@ -165,6 +165,12 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
         Some(sums) => sums,
         None => dop853_error_sums(w, y),
     };
+    if !(err5.is_finite() && err3.is_finite()) {
+        // A derivative so large against the tolerance that (e5 / sk)²
+        // overflows, though h e5 / sk may be small: the same norm with h
+        // inside the squares.
+        return dop853_error_with_step(w, y, h);
+    }
     let mut deno = err5 + 0.01 * err3;
     if deno <= 0.0 {
         deno = 1.0;
@@ -179,6 +185,38 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
         // quotient, divided instead (err5 <= deno, so it is finite).
         h.abs() * (err5 / (n as f64 * deno).sqrt())
     }
+}
+
+/// DOP853's err = |h| E5 / sqrt(n (E5 + 0.01 E3)) as E5' / sqrt(n (E5' +
+/// 0.01 E3')) with the sums E' = h² E of the squares of h e / sk (the same
+/// value; the norm is homogeneous in h): finite where a derivative is so
+/// large against the tolerance that E overflows but the step's error h e
+/// is small. Off the hot path.
+#[cold]
+fn dop853_error_with_step<S: State>(w: &Work<S>, y: &S, h: f64) -> f64 {
+    let y0 = y.as_slice();
+    let n = y0.len();
+    let y1 = &w.y_new.as_slice()[..n];
+    let (rtol, atol) = (&w.rtol.as_slice()[..n], &w.atol.as_slice()[..n]);
+    let mut err5 = 0.0;
+    let mut err3 = 0.0;
+    for i in 0..n {
+        let sk = atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs());
+        let mut e5 = 0.0;
+        let mut e3 = 0.0;
+        for &j in &ERROR_STAGES {
+            let kj = w.k[j].as_slice()[i];
+            e5 += d8::E5[j] * kj;
+            e3 += d8::E3[j] * kj;
+        }
+        err5 += (h * e5 / sk) * (h * e5 / sk);
+        err3 += (h * e3 / sk) * (h * e3 / sk);
+    }
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    err5 / (n as f64 * deno).sqrt()
 }
 
 /// The stages DOP853's error estimate combines.

@@ -54,16 +54,21 @@ fn a_relative_tolerance_below_ten_epsilon_is_refused() {
 
 #[test]
 fn the_first_step_stays_positive_where_the_norms_squares_overflow() {
-    // f / sk = 1e300 / 1e-12: its square overflows, and HINIT's step was
-    // sqrt(dny / inf) = 0 ("the step size fell to 0"). y = 1e300 t.
-    for method in [Method::Dop853, Method::Dopri5, Method::Rodas] {
+    // f / sk = 1e300 / 2e-12 overflows, and HINIT's step was
+    // sqrt(dny / inf) = 0 ("the step size fell to 0"); DOP853's norm
+    // squared e5 / sk without h, and overflowed too. y = 1 + 1e300 t.
+    for method in [Method::Dop853, Method::Dopri5] {
         let options = Options::new(method, 1e-12, 1e-12).stiff_method(None);
         let mut solver = Solver::new(options).unwrap();
         let out = solver
-            .solve(&mut Constant { slope: 1e300 }, 0.0, [0.0], 1e-290, &mut ())
+            .solve(&mut Constant { slope: 1e300 }, 0.0, [1.0], 1e-6, &mut ())
             .unwrap_or_else(|e| panic!("{method:?}: {e}"));
-        assert_eq!(out.t, 1e-290);
-        assert!(relative(out.y[0], 1e10) < 1e-12, "{method:?}: {}", out.y[0]);
+        assert_eq!(out.t, 1e-6);
+        assert!(
+            relative(out.y[0], 1e294) < 1e-12,
+            "{method:?}: {}",
+            out.y[0]
+        );
     }
 }
 

@@ -217,17 +217,22 @@ impl Outcomes<'_> {
 pub struct Places {
     default: Range<usize>,
     section: String,
+    /// The section's keys: a refused parameter outside them is the
+    /// model's own, not a key of the file.
+    keys: Vec<&'static str>,
     /// (library prefix, place, the file's path of that place, whether that
     /// path names every parameter under the prefix).
     entries: Vec<(String, Range<usize>, String, bool)>,
 }
 
 impl Places {
-    /// Places within `table` (errors without a better place point at it).
-    pub fn new(table: &Table<'_>) -> Self {
+    /// Places within `table`, whose keys are `keys` (errors without a
+    /// better place point at it).
+    pub fn new(table: &Table<'_>, keys: &[&'static str]) -> Self {
         Self {
             default: table.span.clone(),
             section: table.path.clone(),
+            keys: keys.to_vec(),
             entries: Vec::new(),
         }
     }
@@ -299,10 +304,23 @@ impl Places {
                     refusal::file_spelling(&parameter[prefix.len()..])
                 ),
             ),
-            None => (
-                self.default.clone(),
-                format!("{}.{}", self.section, refusal::file_spelling(parameter)),
-            ),
+            None => {
+                let spelled = refusal::file_spelling(parameter);
+                let key = spelled.split(['.', '[']).next().unwrap_or("");
+                if !parameter.is_empty() && !self.keys.contains(&key) {
+                    // Not a key of the file: say whose it is, and where
+                    // in the file it comes from.
+                    return source.error(
+                        self.default.clone(),
+                        format!(
+                            "the model cannot be built: [{}] makes the model's {spelled} unusable: {}",
+                            self.section,
+                            refusal::describe(error, &spelled)
+                        ),
+                    );
+                }
+                (self.default.clone(), format!("{}.{spelled}", self.section))
+            }
         };
         source.error(
             span,
