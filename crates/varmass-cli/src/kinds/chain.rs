@@ -97,7 +97,7 @@ pub fn read(table: &Table<'_>, context: &Context<'_>) -> Result<Box<dyn Simulati
     // times (ε t_end), and the answer below any tolerance (the body stops
     // within tau, at x ~ sqrt(m v0² / (lambda g)), theory §6.2).
     let absorption_s = body_mass_kg / (chain_density_kg_m * launch_speed_m_s);
-    if !(absorption_s >= f64::EPSILON * end_time_s) {
+    if absorption_s.is_nan() || absorption_s < f64::EPSILON * end_time_s {
         let at = table
             .get("body_mass")
             .unwrap_or_else(|| unreachable!("required above"));
