@@ -277,7 +277,9 @@ fn read_stages(
             for key in ["duration", "alpha", "thrust"] {
                 if let Some(node) = burn_table.get(key) {
                     places.add_source(&format!("streams[{k}]"), &node);
-                    places.add_source(&format!("stages[{k}].duration_s"), &node);
+                    if key == "duration" {
+                        places.add_source(&format!("stages[{k}].duration_s"), &node);
+                    }
                 }
             }
         }
