@@ -21,6 +21,12 @@ use super::state::State;
 use super::stiffness::StiffnessTest;
 use super::system::{EventKind, Observer, OdeSystem, OutputMode};
 
+/// Where |t| exceeds this multiple of the step, a step is taken as the
+/// exact difference (t + h) − t of the floating-point times: t + h rounds
+/// by up to ε |t| / 2, more than 1e-13 of h from here on (the test costs
+/// less than the subtraction, which holds up the stages).
+const ROUNDING_RATIO: f64 = 1e3;
+
 /// A reusable integrator for states of type `S`.
 #[derive(Debug, Clone)]
 pub struct Solver<S> {
@@ -336,12 +342,13 @@ impl<S: State> Solver<S> {
             steps += 1;
             // Shortened to land on a stop (before the rounding below).
             let shortened = h_step.abs() < h.abs();
-            if !landing {
+            if !landing && t.abs() > ROUNDING_RATIO * h_step.abs() {
                 // The step the time actually advances: t + h rounds to
                 // the grid of |t|'s floating-point numbers, and a step of
-                // exactly t_new − t keeps y consistent with t where
-                // |t| is large against h (x' = 1 from t = 1e12 gains
-                // x = t − t0, not the sum of the unrounded steps).
+                // exactly t_new − t keeps y consistent with t where |t| is
+                // large against h (x' = 1 from t = 1e12 gains x = t − t0,
+                // not the sum of the unrounded steps). Below the ratio the
+                // rounding is under 1e-13 of the step, and skipped.
                 h_step = (t + h_step) - t;
             }
 

@@ -165,34 +165,44 @@ pub(crate) fn dop853_step<Sys: OdeSystem>(
         Some(sums) => sums,
         None => dop853_error_sums(w, y),
     };
-    if !(err5.is_finite() && err3.is_finite()) {
-        // A derivative so large against the tolerance that (e5 / sk)²
-        // overflows, though h e5 / sk may be small: the same norm with h
-        // inside the squares.
-        return dop853_error_with_step(w, y, h);
-    }
     let mut deno = err5 + 0.01 * err3;
     if deno <= 0.0 {
         deno = 1.0;
     }
-    let inverse = 1.0 / (n as f64 * deno);
-    if inverse.is_finite() {
-        h.abs() * err5 * inverse.sqrt()
+    let err = h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt();
+    if err.is_finite() {
+        err
     } else {
-        // deno below 1 / f64::MAX (the sums of squares of errors far below
-        // the tolerance, or subnormal): Hairer's 1 / deno overflows and
-        // would reject an exact step as infinitely wrong. The same
-        // quotient, divided instead (err5 <= deno, so it is finite).
-        h.abs() * (err5 / (n as f64 * deno).sqrt())
+        dop853_error_off_scale(w, y, h, err5, deno)
     }
+}
+
+/// DOP853's error norm where Hairer's formula is not finite though the
+/// stages may be: `err5` and `deno` = Σ(e5/sk)² + 0.01 Σ(e3/sk)² as the
+/// formula had them.
+/// - A sum overflowed (a derivative so large against the tolerance that
+///   (e5 / sk)² does, though h e5 / sk may be small): the same norm with h
+///   inside the squares.
+/// - 1 / (n deno) overflowed (errors far below the tolerance, as for
+///   x' = 1 near t = 1e147): Hairer's form would reject an exact step as
+///   infinitely wrong; the same quotient, divided instead (finite, since
+///   err5 <= deno).
+///
+/// Off the hot path: one test of the formula's result costs the step.
+#[cold]
+#[inline(never)]
+fn dop853_error_off_scale<S: State>(w: &Work<S>, y: &S, h: f64, err5: f64, deno: f64) -> f64 {
+    if !deno.is_finite() {
+        return dop853_error_with_step(w, y, h);
+    }
+    h.abs() * (err5 / (y.dim() as f64 * deno).sqrt())
 }
 
 /// DOP853's err = |h| E5 / sqrt(n (E5 + 0.01 E3)) as E5' / sqrt(n (E5' +
 /// 0.01 E3')) with the sums E' = h² E of the squares of h e / sk (the same
 /// value; the norm is homogeneous in h): finite where a derivative is so
 /// large against the tolerance that E overflows but the step's error h e
-/// is small. Off the hot path.
-#[cold]
+/// is small.
 fn dop853_error_with_step<S: State>(w: &Work<S>, y: &S, h: f64) -> f64 {
     let y0 = y.as_slice();
     let n = y0.len();
