@@ -13,13 +13,19 @@
 //! switches from the one to the other ([`Options::stiff_method`]) when
 //! `stiffness.rs` finds it stiff (theory (V.81)).
 
-use super::options::{Method, Options, OptionsError, StepControl};
+use super::options::{check_rtol, Method, Options, OptionsError, StepControl};
 use super::outcome::{Outcome, SolveError, Stats, StopReason};
 use super::rodas::{self, RodasWork};
 use super::stages::{self, Dense, Work};
 use super::state::State;
 use super::stiffness::StiffnessTest;
 use super::system::{EventKind, Observer, OdeSystem, OutputMode};
+
+/// Where |t| exceeds this multiple of the step, a step is taken as the
+/// exact difference (t + h) − t of the floating-point times: t + h rounds
+/// by up to ε |t| / 2, more than 1e-13 of h from here on (the test costs
+/// less than the subtraction, which holds up the stages).
+const ROUNDING_RATIO: f64 = 1e3;
 
 /// A reusable integrator for states of type `S`.
 #[derive(Debug, Clone)]
@@ -78,7 +84,8 @@ impl<S: State> Solver<S> {
     }
 
     /// Sets per-component relative and absolute tolerances, which replace the
-    /// scalar ones of the options. Each must be positive and finite.
+    /// scalar ones of the options. Each must be positive and finite, and
+    /// each relative one at least [`MIN_RTOL`](super::MIN_RTOL).
     pub fn set_component_tolerances(&mut self, rtol: S, atol: S) -> Result<(), OptionsError> {
         for (name, v) in [("rtol", &rtol), ("atol", &atol)] {
             if v.dim() != rtol.dim() || v.dim() != atol.dim() {
@@ -90,6 +97,9 @@ impl<S: State> Solver<S> {
             if let Some(&bad) = v.as_slice().iter().find(|x| !(**x > 0.0 && x.is_finite())) {
                 return Err(OptionsError::NotPositive { name, value: bad });
             }
+        }
+        for &r in rtol.as_slice() {
+            check_rtol(r)?;
         }
         self.component_tolerances = Some((rtol, atol));
         Ok(())
@@ -330,6 +340,17 @@ impl<S: State> Solver<S> {
                 });
             }
             steps += 1;
+            // Shortened to land on a stop (before the rounding below).
+            let shortened = h_step.abs() < h.abs();
+            if !landing && t.abs() > ROUNDING_RATIO * h_step.abs() {
+                // The step the time actually advances: t + h rounds to
+                // the grid of |t|'s floating-point numbers, and a step of
+                // exactly t_new − t keeps y consistent with t where |t| is
+                // large against h (x' = 1 from t = 1e12 gains x = t − t0,
+                // not the sum of the unrounded steps). Below the ratio the
+                // rounding is under 1e-13 of the step, and skipped.
+                h_step = (t + h_step) - t;
+            }
 
             let err = match method {
                 Method::Dop853 => stages::dop853_step(sys, &mut run.work, t, &y, h_step, adaptive),
@@ -429,7 +450,7 @@ impl<S: State> Solver<S> {
                 if rejected_last {
                     h_new = dir * h_new.abs().min(h_step.abs());
                 }
-                if h_step.abs() < h.abs() {
+                if shortened {
                     // The step was shortened to land on a stop: its small
                     // error says nothing against the step the controller
                     // had chosen, so go on with that one at least.

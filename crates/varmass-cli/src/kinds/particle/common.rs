@@ -217,24 +217,46 @@ impl Outcomes<'_> {
 pub struct Places {
     default: Range<usize>,
     section: String,
-    /// (library prefix, place, the file's path of that place).
-    entries: Vec<(String, Range<usize>, String)>,
+    /// The section's keys: a refused parameter outside them is the
+    /// model's own, not a key of the file.
+    keys: Vec<&'static str>,
+    /// (library prefix, place, the file's path of that place, whether that
+    /// path names every parameter under the prefix).
+    entries: Vec<(String, Range<usize>, String, bool)>,
 }
 
 impl Places {
-    /// Places within `table` (errors without a better place point at it).
-    pub fn new(table: &Table<'_>) -> Self {
+    /// Places within `table`, whose keys are `keys` (errors without a
+    /// better place point at it).
+    pub fn new(table: &Table<'_>, keys: &[&'static str]) -> Self {
         Self {
             default: table.span.clone(),
             section: table.path.clone(),
+            keys: keys.to_vec(),
             entries: Vec::new(),
         }
     }
 
     /// The parameter path `prefix` is written at `node`.
     pub fn add(&mut self, prefix: &str, node: &Node<'_>) {
-        self.entries
-            .push((prefix.to_string(), node.span.clone(), node.path.clone()));
+        self.entries.push((
+            prefix.to_string(),
+            node.span.clone(),
+            node.path.clone(),
+            false,
+        ));
+    }
+
+    /// Every parameter under the library's `prefix` is set by the file's
+    /// key at `node` (a rocket's `streams[0].rate_kg_s` is computed from
+    /// its stage's `burn.duration`): refusals name that key.
+    pub fn add_source(&mut self, prefix: &str, node: &Node<'_>) {
+        self.entries.push((
+            prefix.to_string(),
+            node.span.clone(),
+            node.path.clone(),
+            true,
+        ));
     }
 
     /// Each element of the array at `node` is `prefix[i]`.
@@ -254,20 +276,51 @@ impl Places {
         let found = self
             .entries
             .iter()
-            .filter(|(prefix, _, _)| parameter.starts_with(prefix.as_str()))
-            .max_by_key(|(prefix, _, _)| prefix.len());
+            .filter(|(prefix, ..)| parameter.starts_with(prefix.as_str()))
+            .max_by_key(|(prefix, ..)| prefix.len());
         let (span, name) = match found {
-            Some((prefix, span, path)) => (
+            Some((prefix, span, path, true)) => {
+                // The refused quantity is derived from the key at `path`
+                // (the stream's rate from the burn's duration): name both.
+                let derived =
+                    refusal::file_spelling(parameter[prefix.len()..].trim_start_matches('.'));
+                let message = if derived.is_empty() {
+                    refusal::describe(error, path)
+                } else {
+                    format!(
+                        "`{path}` makes the model's {derived} unusable: {}",
+                        refusal::describe(error, &derived)
+                    )
+                };
+                return source.error(
+                    span.clone(),
+                    format!("the model cannot be built: {message}"),
+                );
+            }
+            Some((prefix, span, path, false)) => (
                 span.clone(),
                 format!(
                     "{path}{}",
                     refusal::file_spelling(&parameter[prefix.len()..])
                 ),
             ),
-            None => (
-                self.default.clone(),
-                format!("{}.{}", self.section, refusal::file_spelling(parameter)),
-            ),
+            None => {
+                let spelled = refusal::file_spelling(parameter);
+                let key = spelled.split(['.', '[']).next().unwrap_or("");
+                if !parameter.is_empty() && !self.keys.contains(&key) {
+                    // Not a key of the file: say whose it is, and where
+                    // in the file it comes from.
+                    return source.error(
+                        self.default.clone(),
+                        format!(
+                            "the model cannot be built: [{}] makes the model's {spelled} unusable: {}",
+                            self.section,
+                            refusal::describe(error, &spelled)
+                        ),
+                    );
+                }
+                (self.default.clone(), format!("{}.{spelled}", self.section))
+            }
         };
         source.error(
             span,
