@@ -148,6 +148,24 @@ pub struct Tolerances {
     pub atol: Option<f64>,
 }
 
+impl Tolerances {
+    /// Checks values given other than on the command line (the Python
+    /// bindings' `rtol=`, `atol=`) by the rules of `--rtol` and `--atol`:
+    /// the message names the argument (`rtol = 1e-16 is out of range: …`).
+    pub fn checked(self) -> Result<Self, String> {
+        let check = |name: &str, value: Option<f64>, rule: fn(&str) -> Result<f64, String>| {
+            value.map_or(Ok(()), |v| {
+                rule(&format!("{v:e}"))
+                    .map(|_| ())
+                    .map_err(|why| format!("{name}: {why}"))
+            })
+        };
+        check("rtol", self.rtol, relative_tolerance)?;
+        check("atol", self.atol, positive)?;
+        Ok(self)
+    }
+}
+
 /// Arguments of `check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {

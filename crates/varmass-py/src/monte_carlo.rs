@@ -64,7 +64,9 @@ pub fn monte_carlo(
         json: true,
         shard,
         until_sem,
-        tolerances: Tolerances { rtol, atol },
+        tolerances: Tolerances { rtol, atol }
+            .checked()
+            .map_err(PyValueError::new_err)?,
     };
     interrupt::clear();
     let outcome = run_watched(

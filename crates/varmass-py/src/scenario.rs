@@ -151,7 +151,9 @@ impl Scenario {
         trajectory: bool,
     ) -> PyResult<RunParts<'py>> {
         let source = overridden(py, &self.source, &overrides)?;
-        let tolerances = Tolerances { rtol, atol };
+        let tolerances = Tolerances { rtol, atol }
+            .checked()
+            .map_err(pyo3::exceptions::PyValueError::new_err)?;
         let outcome = run_watched(
             py,
             move || {

@@ -95,6 +95,17 @@ def test_a_solve_that_cannot_go_on_is_a_solve_error_with_time_and_state():
     assert isinstance(error, RuntimeError)
 
 
+def test_tolerances_below_what_f64_can_honour_are_a_value_error_naming_them():
+    scenario = varmass.example("ode-oscillator")
+    with pytest.raises(ValueError, match=r"rtol: .*out of range.*2\.2e-15"):
+        scenario.run(rtol=1e-16)
+    with pytest.raises(ValueError, match=r"atol: must be positive"):
+        scenario.run(atol=0.0)
+    with pytest.raises(ValueError, match=r"rtol"):
+        scenario.monte_carlo(4, rtol=1e-300)
+    assert scenario.run(rtol=1e-14, atol=1e-14).stop == "end_time"
+
+
 def test_an_unknown_example_is_a_key_error_listing_the_examples():
     with pytest.raises(KeyError, match="tsiolkovsky-vertical"):
         varmass.example("no-such-example")

@@ -573,12 +573,56 @@ fn run_observed<M: Model + Clone>(
         let (t0, y0) = model.start();
         solve_failure(&e, variables, (t0, &y0))
     })?;
+    completed(&outcome, variables)?;
     let mut quantities = Vec::new();
     if wants {
         quantities.resize(model.quantities().len(), 0.0);
         model.evaluate_quantities(outcome.t, &outcome.y, &mut quantities);
     }
     Ok((outcome, quantities))
+}
+
+/// A run that ended at the library's phase limit ([`RunStop::PhaseLimit`]:
+/// events that change the model kept firing, more than
+/// [`MAX_PHASES`](varmass::model::MAX_PHASES) phases or an event that
+/// re-arms as soon as it is applied) did not reach its end: its answer
+/// would be incomplete, so it is a failure (exit code 1) with the time and
+/// state where it stopped, as CVODE fails past its step limit.
+fn completed(outcome: &RunOutcome, variables: &[Quantity]) -> Result<(), SolveFailure> {
+    if outcome.stop != RunStop::PhaseLimit {
+        return Ok(());
+    }
+    let first = outcome.events.first().map_or(outcome.t, |hit| hit.t);
+    // The event that fired most, by name.
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for hit in &outcome.events {
+        match counts.iter_mut().find(|(name, _)| *name == hit.name) {
+            Some((_, count)) => *count += 1,
+            None => counts.push((&hit.name, 1)),
+        }
+    }
+    let most = counts
+        .iter()
+        .min_by_key(|(_, count)| std::cmp::Reverse(*count)) // the first of the most
+        .map_or(String::new(), |(name, count)| {
+            format!(" (`{name}` {count} times)")
+        });
+    Err(SolveFailure {
+        message: format!(
+            "the events kept firing: {} events{most} from t = {} s, and the run stopped before its end \
+             (an event that fires again as soon as it is applied, or more than {} phases); \
+             its answer would be incomplete",
+            outcome.events.len(),
+            crate::number::format_number(first),
+            varmass::model::MAX_PHASES
+        ),
+        t: outcome.t,
+        state: variables
+            .iter()
+            .zip(outcome.y.as_slice())
+            .map(|(q, v)| (q.name.clone(), q.unit.clone(), *v))
+            .collect(),
+    })
 }
 
 /// Reports a run's events to `observer`, in time order.
@@ -644,6 +688,7 @@ pub fn run_with_solver<M: Model>(
         simulate(model, solver, t_end, &mut forward)
     }
     .map_err(|e| solve_failure(&e, variables, (t0, &y0)))?;
+    completed(&outcome, variables)?;
     for hit in &outcome.events {
         observer.event(&hit.name, hit.t, hit.y.as_slice(), &[]);
     }

@@ -20,6 +20,7 @@ static GLOBAL: counting::Counting = counting::Counting;
 
 mod atmosphere_scenarios;
 mod bad_input_positions;
+mod chattering_events;
 mod command_happy_paths;
 mod drum_and_chain_quantities;
 mod drum_kind;
