@@ -13,9 +13,10 @@
 use rand_chacha::rand_core::RngCore;
 use rand_chacha::ChaCha8Rng;
 
-/// Longest expression a mutation writes, characters (the formula check
-/// costs more than linear time in the length; kept short enough for the
-/// CI run's budget).
+/// Longest expression a mutation writes below the reader's cap,
+/// characters (parsing costs more than linear time in the length, up to
+/// the cap; kept short enough for the CI run's budget). One in 16 long
+/// expressions is made longer than the cap instead, to be refused.
 pub const MAX_EXPRESSION_CHARS: usize = 2000;
 
 /// A number below `bound` (which must be positive).
@@ -403,6 +404,13 @@ fn garbage(rng: &mut ChaCha8Rng) -> String {
         }
         2 => {
             let chars = 10 + below(rng, MAX_EXPRESSION_CHARS);
+            // One in 16 past the reader's cap on a formula's length (refused
+            // before any parse, so cheap), the rest below it.
+            let chars = if chars % 16 == 0 {
+                chars + varmass_cli::formula::MAX_FORMULA_BYTES
+            } else {
+                chars
+            };
             long_expression(rng, chars)
         }
         3 => {
