@@ -238,6 +238,11 @@ pub fn solve_failure(
             y,
         ),
         SolveError::NonFiniteDerivative { t, y } => (non_finite::NON_FINITE.to_string(), *t, y),
+        SolveError::Invariant { t, y, invariant } => (
+            format!("the model's invariant {invariant} fails, so its state is no answer"),
+            *t,
+            y,
+        ),
         SolveError::NonFiniteInput { t, y } => (
             "the initial state or the time span is not finite".to_string(),
             *t,

@@ -107,6 +107,19 @@ pub enum SolveError<S: std::fmt::Debug> {
         /// State.
         y: S,
     },
+    /// A check of the system's own failed at an event or at the end: a
+    /// model's invariant (a mass below its dry mass, a reservoir that gave
+    /// more than it held, a rope longer than itself; `model::Model::check`).
+    /// The answer there would be wrong, so it is not given.
+    #[error("the invariant {invariant} fails at t = {t} s (state {y:?})")]
+    Invariant {
+        /// Time, s.
+        t: f64,
+        /// State.
+        y: S,
+        /// Which invariant, and by how much it fails, in words.
+        invariant: String,
+    },
     /// The initial state holds a NaN or an infinity, or the time span is not finite.
     #[error("non-finite initial state or time span at t = {t} s (state {y:?})")]
     NonFiniteInput {

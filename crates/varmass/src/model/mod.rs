@@ -47,7 +47,8 @@ pub use planet::{Launch, LaunchSite, OsculatingOrbit, Planet};
 pub use rigid::{RigidBody, RigidBodySystem};
 pub use rocket::{Burn, Exhaust, Rocket, Stage, ThrustDirection, STANDARD_GRAVITY_M_S2};
 pub use simulation::{
-    simulate, simulate_observed, EventAction, EventHit, Model, ModelAction, ModelEvent,
+    simulate, simulate_observed, EventAction, EventHit, InvariantViolation, Model, ModelAction,
+    ModelEvent,
     ModelObserver, QuantitySpec, RunOutcome, RunStop, MAX_PHASES,
 };
 pub use stream::{

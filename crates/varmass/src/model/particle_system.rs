@@ -28,6 +28,8 @@ use crate::math::Vec3;
 
 mod actions;
 mod heap;
+mod impulse;
+mod invariants;
 mod planet;
 pub use heap::HEAP_QUANTITIES;
 pub use planet::PLANET_QUANTITIES;
@@ -112,6 +114,14 @@ pub struct ParticleSystem {
     /// move more than its reservoir holds: it then ends when the reservoir
     /// is empty rather than at the law's own end.
     law_outlasts_reservoir: Vec<bool>,
+    /// The mass dropped by actions ([`super::ModelAction::DropMass`]) in
+    /// this run, kg: the mass may fall that far below the dry mass
+    /// (`particle_system/invariants.rs`).
+    action_dropped_kg: f64,
+    /// Why a burn shorter than round-off of t could not be applied in
+    /// closed form (`particle_system/impulse.rs`), reported by
+    /// [`Model::check`] at that event.
+    impulse_failure: Option<String>,
 }
 
 impl ParticleSystem {
@@ -244,6 +254,8 @@ impl ParticleSystem {
             heap: None,
             built_streams: None,
             law_outlasts_reservoir: vec![false; n],
+            action_dropped_kg: 0.0,
+            impulse_failure: None,
             fired,
             predicted_end_s: vec![None; n],
             specs,
@@ -585,6 +597,11 @@ impl ParticleSystem {
             // A law that ends by itself ends no later than its reservoir
             // (checked when built): a time event. Otherwise the reservoir
             // running dry is a zero of reservoir - transferred.
+            // A stopped stream's end is no stop: its law's end, still ahead
+            // when the stream stopped early (an action, or a burn applied
+            // at its start, `particle_system/impulse.rs`), would fire its
+            // emptying (and a stage's separation) a second time.
+            Role::StreamEmpty(k) if !self.active[k] => EventSpec::time(f64::INFINITY, terminal),
             Role::StreamEmpty(k) => match self.end_time_s(k) {
                 Some(end) => EventSpec::time(end, terminal),
                 None => EventSpec::state(Crossing::Falling, terminal),
@@ -679,6 +696,9 @@ impl Model for ParticleSystem {
         }
         match self.events[index].role {
             Role::StreamEmpty(k) => {
+                // A burn within round-off of its start: its mass moves now,
+                // in closed form (V.83).
+                self.impulsive_burn(k, t, y);
                 self.active[k] = false;
                 let mut leftover = 0.0;
                 if let Some(r) = self.config.streams[k].reservoir_kg {
@@ -722,6 +742,12 @@ impl Model for ParticleSystem {
         self.refresh(t, y);
     }
 
+    /// The mass, dry-mass and reservoir invariants
+    /// (`particle_system/invariants.rs`).
+    fn check(&self, _t: f64, y: &DynState) -> Result<(), super::InvariantViolation> {
+        self.check_invariants(y)
+    }
+
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         let s = y.as_slice();
         let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
@@ -756,6 +782,8 @@ impl Model for ParticleSystem {
             self.config.streams = built;
         }
         self.law_outlasts_reservoir.fill(false);
+        self.action_dropped_kg = 0.0;
+        self.impulse_failure = None;
         self.fired.fill(false);
         for (label, factor) in self.force_labels.iter().zip(&mut self.force_factor) {
             *factor = if self.config.forces_off.contains(label) {

@@ -67,6 +67,19 @@ pub trait Model: OdeSystem<State = DynState> {
     /// whoever integrates a model with [`Solver::solve`] directly must call
     /// it first.
     fn prepare(&mut self, _t: f64, _y: &DynState) {}
+    /// Checks the model's invariants at (t, y): masses not below zero nor
+    /// below the dry mass, reservoirs that have not given more than they
+    /// held, a rope no longer than itself (each model says which, with the
+    /// round-off it allows). The driver calls it at every event (the state
+    /// before and after its change) and at the end of the run, never in
+    /// the step loop; a failure ends the run with
+    /// [`SolveError::Invariant`] instead of an answer that would be wrong
+    /// (a state that breaks one is no solution of the model, however it
+    /// came about: a step far too long, an event missed). Allocates only
+    /// when it fails.
+    fn check(&self, _t: f64, _y: &DynState) -> Result<(), InvariantViolation> {
+        Ok(())
+    }
     /// Names of the state components, in order.
     fn state_names(&self) -> Vec<String>;
     /// The quantities the model publishes (accelerations, thrusts, forces,
@@ -96,6 +109,39 @@ pub trait Model: OdeSystem<State = DynState> {
         let _ = (t, y);
         self.check_action(action)
     }
+}
+
+/// A model's invariant that fails ([`Model::check`]): which one, and by how
+/// much.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{name}` ({detail})")]
+pub struct InvariantViolation {
+    /// The invariant, as a short formula (`m >= dry_mass`).
+    pub name: &'static str,
+    /// The values that break it, in words with units.
+    pub detail: String,
+}
+
+impl InvariantViolation {
+    /// The violation of `name`, with `detail`.
+    pub fn new(name: &'static str, detail: String) -> Self {
+        Self { name, detail }
+    }
+
+    /// The driver's failure for it at (t, y).
+    pub fn at(self, t: f64, y: DynState) -> Box<SolveError<DynState>> {
+        Box::new(SolveError::Invariant {
+            t,
+            y,
+            invariant: self.to_string(),
+        })
+    }
+}
+
+/// Whether `value` lies at or above `bound`, allowing a shortfall of
+/// `tolerance` (the round-off a model states with each invariant).
+pub(crate) fn at_least(value: f64, bound: f64, tolerance: f64) -> bool {
+    value >= bound - tolerance
 }
 
 /// A quantity published by a model: its name (as formulas, CSV columns and
@@ -418,14 +464,20 @@ fn drive<M: Model, O: ModelObserver>(
     };
     let mut phases = 0;
     let mut hits = Vec::new();
-    let finish = |hits, t, y, stop, stats, phases| RunOutcome {
-        events: hits,
-        t,
-        y,
-        stop,
-        stats,
-        phases,
+    // Every way out checks the model's invariants at the final state
+    // (`Model::check`).
+    let finish = |model: &M, hits, t, y, stop, stats, phases| match model.check(t, &y) {
+        Ok(()) => Ok(RunOutcome {
+            events: hits,
+            t,
+            y,
+            stop,
+            stats,
+            phases,
+        }),
+        Err(violation) => Err(violation.at(t, y)),
     };
+    let check = |model: &M, t: f64, y: &DynState| model.check(t, y).map_err(|v| v.at(t, *y));
     loop {
         // Events that already hold here (due at the start, or simultaneous
         // with the terminal event that ended the last phase).
@@ -449,20 +501,22 @@ fn drive<M: Model, O: ModelObserver>(
                 y,
                 quantities,
             });
+            check(model, t, &y)?;
             model.fired(index, t, &mut y);
             if action == EventAction::Stop {
                 let name = model.event(index).name.to_string();
-                return Ok(finish(hits, t, y, RunStop::Event { name }, stats, phases));
+                return finish(model, hits, t, y, RunStop::Event { name }, stats, phases);
             }
+            check(model, t, &y)?;
             settled += 1;
             if settled > model.event_count() {
                 // Each pending event must settle when applied; one that
                 // does not would loop for ever.
-                return Ok(finish(hits, t, y, RunStop::PhaseLimit, stats, phases));
+                return finish(model, hits, t, y, RunStop::PhaseLimit, stats, phases);
             }
         }
         if phases >= MAX_PHASES {
-            return Ok(finish(hits, t, y, RunStop::PhaseLimit, stats, phases));
+            return finish(model, hits, t, y, RunStop::PhaseLimit, stats, phases);
         }
         phases += 1;
         model.prepare(t, &y);
@@ -473,6 +527,7 @@ fn drive<M: Model, O: ModelObserver>(
         stats += outcome.stats;
         let first_new = hits.len();
         for (index, te, ye, quantities) in collect.events.drain(..) {
+            check(model, te, &ye)?;
             let event = model.event(index);
             let name = event.name.to_string();
             if event.action == EventAction::Record {
@@ -492,7 +547,7 @@ fn drive<M: Model, O: ModelObserver>(
         t = outcome.t;
         y = outcome.y;
         if outcome.stop == StopReason::EndTime {
-            return Ok(finish(hits, t, y, RunStop::TimeLimit, stats, phases));
+            return finish(model, hits, t, y, RunStop::TimeLimit, stats, phases);
         }
         // The terminal event and any reported with it at the same instant
         // (the solver gives them all the terminal event's time): apply each
@@ -505,15 +560,16 @@ fn drive<M: Model, O: ModelObserver>(
                 continue;
             }
             model.fired(index, t, &mut y);
+            check(model, t, &y)?;
             if action == EventAction::Stop && stop.is_none() {
                 stop = Some(hit.name.clone());
             }
         }
         if let Some(name) = stop {
-            return Ok(finish(hits, t, y, RunStop::Event { name }, stats, phases));
+            return finish(model, hits, t, y, RunStop::Event { name }, stats, phases);
         }
         if t == t_end {
-            return Ok(finish(hits, t, y, RunStop::TimeLimit, stats, phases));
+            return finish(model, hits, t, y, RunStop::TimeLimit, stats, phases);
         }
     }
 }

@@ -493,6 +493,12 @@ impl<M: Model> Model for Augmented<M> {
         self.refresh_specs();
     }
 
+    /// The model's invariants, on its part of the state (the scenario's
+    /// integrals have none).
+    fn check(&self, t: f64, y: &DynState) -> Result<(), crate::model::InvariantViolation> {
+        self.model.check(t, &self.model_state(y))
+    }
+
     fn state_names(&self) -> Vec<String> {
         let mut names = self.model.state_names();
         names.extend(self.integrals.iter().map(|i| i.name.clone()));

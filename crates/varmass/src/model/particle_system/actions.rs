@@ -128,6 +128,7 @@ impl ParticleSystem {
                     });
                 }
                 y[self.mass] = left;
+                self.action_dropped_kg += mass_kg;
             }
             // Refused by `check`.
             ModelAction::DropElement { .. } | ModelAction::HoldAttitude => {}
