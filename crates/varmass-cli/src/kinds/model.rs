@@ -124,6 +124,10 @@ impl<M: Model> Model for WithUserEvents<'_, M> {
         self.model.prepare(t, y);
     }
 
+    fn check(&self, t: f64, y: &DynState) -> Result<(), varmass::model::InvariantViolation> {
+        self.model.check(t, y)
+    }
+
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         self.model.pending(t, y).or_else(|| {
             self.events
@@ -184,6 +188,9 @@ impl<M: Model> Model for Borrowed<'_, M> {
     }
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         self.0.pending(t, y)
+    }
+    fn check(&self, t: f64, y: &DynState) -> Result<(), varmass::model::InvariantViolation> {
+        self.0.check(t, y)
     }
     fn state_names(&self) -> Vec<String> {
         self.0.state_names()

@@ -127,6 +127,10 @@ impl ChainHeap {
     /// Checks the parameters and builds the system, lifting off
     /// [`heap`](Self::heap).
     pub fn build(&self) -> Result<ParticleSystem, ModelError> {
-        self.particle()?.build()?.with_heap(self.heap())
+        Ok(self
+            .particle()?
+            .build()?
+            .with_heap(self.heap())?
+            .lifted_chain(self.chain_density_kg_m))
     }
 }

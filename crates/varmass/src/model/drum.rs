@@ -51,7 +51,8 @@ use crate::model::rigid::{
     AxisLoad, BodyRate, BodyStream, DryPart, InertiaLaw, JetVelocity, MassElement, RigidBody,
     RigidBodySystem, Support,
 };
-use crate::model::{EventAction, Model, ModelError, ModelEvent, QuantitySpec};
+use crate::model::simulation::at_least;
+use crate::model::{InvariantViolation, Model, ModelError, ModelEvent, QuantitySpec};
 
 /// Which model of Example 8.1 to run (theory §6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -326,6 +327,41 @@ impl DrumSystem {
         self.rigid.rotational_kinetic_energy_j(y.as_slice()) + 0.5 * y[self.hanging] * rim * rim
     }
 
+    /// The rope's invariants ([`Model::check`]), to 1e-6 of the rope's mass
+    /// and length: the wound and the hanging rope are each in [0, m] and
+    /// together m (q takes from one what it gives the other, which every
+    /// Runge–Kutta step conserves to round-off), and the rope unwound, r
+    /// phi, is no longer than the rope, S; while the rope still leaves the
+    /// drum it is the hanging length l = m_h S / m (V.25), since m_h' =
+    /// (m r / S) phi' with omega >= 0.
+    fn check_rope(&self, y: &DynState) -> Result<(), InvariantViolation> {
+        let c = &self.config;
+        let (m, s) = (c.rope_mass_kg, c.rope_length_m);
+        let (wound, hanging) = (y[WOUND_INDEX], y[self.hanging]);
+        let tolerance_kg = 1e-6 * m;
+        let in_rope = |x: f64| at_least(x, 0.0, tolerance_kg) && at_least(m, x, tolerance_kg);
+        if !in_rope(wound) || !in_rope(hanging) || (wound + hanging - m).abs() > tolerance_kg {
+            return Err(InvariantViolation::new(
+                "0 <= m_wound_rope, m_hanging_rope <= rope_mass = their sum",
+                format!("m_wound_rope = {wound} kg, m_hanging_rope = {hanging} kg, rope_mass {m} kg"),
+            ));
+        }
+        let unwound_m = c.drum_radius_m * y[0];
+        let length_m = self.hanging_length_m(y);
+        let running = self.rigid.stream_active(0);
+        if !at_least(s, unwound_m, 1e-6 * s)
+            || (running && (unwound_m - length_m).abs() > 1e-6 * s)
+        {
+            return Err(InvariantViolation::new(
+                "drum_radius phi = hanging length <= rope_length",
+                format!(
+                    "drum_radius phi = {unwound_m} m, hanging length {length_m} m, rope_length {s} m"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The potential part of [`energy_j`](Self::energy_j), J.
     pub fn potential_energy_j(&self, y: &DynState) -> f64 {
         -0.5 * y[self.hanging] * self.config.gravity_m_s2 * self.hanging_length_m(y)
@@ -374,11 +410,21 @@ impl Model for DrumSystem {
         }
     }
 
-    fn fired(&mut self, index: usize, _t: f64, y: &mut DynState) {
-        if self.rigid.event(index).action != EventAction::Record {
-            self.rigid
-                .apply_slice(index, &mut y.as_mut_slice()[..self.hanging]);
-        }
+    fn fired(&mut self, index: usize, t: f64, y: &mut DynState) {
+        // The rigid body's change touches only its own components (the
+        // wound rope's mass), and notes the event as fired.
+        self.rigid.fired(index, t, y);
+    }
+
+    /// The rigid body's: `unwound` is due at the start when the rope is
+    /// all unwound there (an initial angle within round-off of S / r).
+    fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
+        self.rigid.pending(t, y)
+    }
+
+    /// The rope's invariants (`DrumSystem::check_rope`).
+    fn check(&self, _t: f64, y: &DynState) -> Result<(), InvariantViolation> {
+        self.check_rope(y)
     }
 
     fn state_names(&self) -> Vec<String> {

@@ -122,6 +122,11 @@ pub struct ParticleSystem {
     /// closed form (`particle_system/impulse.rs`), reported by
     /// [`Model::check`] at that event.
     impulse_failure: Option<String>,
+    /// The chain's density λ, kg/m, when the system is a chain lifted off
+    /// a heap until its first apogee ([`super::ChainHeap`]): the lifted
+    /// mass is then λ times the height gained
+    /// (`particle_system/invariants.rs`).
+    lifted_chain_density_kg_m: Option<f64>,
 }
 
 impl ParticleSystem {
@@ -256,6 +261,7 @@ impl ParticleSystem {
             law_outlasts_reservoir: vec![false; n],
             action_dropped_kg: 0.0,
             impulse_failure: None,
+            lifted_chain_density_kg_m: None,
             fired,
             predicted_end_s: vec![None; n],
             specs,

@@ -507,7 +507,14 @@ impl Simulation for ParticleSimulation {
                     continue;
                 };
                 let left = reservoir - moved;
-                if left > 1e-9 * reservoir {
+                // A law that moves the whole reservoir did not end first: a
+                // burn within round-off of its start is applied at its end
+                // (the event's state is the one before).
+                let law_empties = stream
+                    .rate
+                    .total_mass_kg()
+                    .is_some_and(|total| total >= reservoir * (1.0 - 1e-9));
+                if left > 1e-9 * reservoir && !law_empties {
                     notes.push(format!(
                         "at burnout (t = {} s), `{}` still held {} kg of its {} kg: its burn law ended first",
                         format_rounded(event.t, TEXT_DIGITS),

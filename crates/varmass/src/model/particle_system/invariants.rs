@@ -10,6 +10,17 @@
 //!   off a heap, the propellant of a stage).
 //! - no burn that could not be applied in closed form
 //!   (`particle_system/impulse.rs`).
+//! - A chain lifted off a heap ([`ChainHeap`](crate::model::ChainHeap)),
+//!   while its stream runs as it started: `transferred = λ (x − x0)`. Its
+//!   links join at the rate λ max(v, 0) and the run ends at the first
+//!   apogee, so v >= 0 until then and the lifted mass is λ times the
+//!   height gained. To 1 % of the lifted mass: the kink of the rate at v =
+//!   0 breaks this linear invariant within the step that crosses the
+//!   apogee, by the integration's error (measured on the bundled chain
+//!   examples: 2.3e-3 at rtol = atol = 0.1, 4e-4 at 1e-3, 3e-13 at 1e-12;
+//!   DOPRI5 with fixed steps of 0.1 s: 2.2e-4, of 0.2 s: 0.23, RK4 with
+//!   steps of 0.5 s: 0.79). A coarser check than the others: it catches a
+//!   step far too long, not every wrong answer.
 //!
 //! The kinetic energy ½ m |v|² is not negative while m is not, so it needs
 //! no check of its own.
@@ -26,8 +37,11 @@ use super::ParticleSystem;
 use crate::integrate::DynState;
 use crate::model::simulation::{at_least, InvariantViolation};
 
-/// The relative tolerance of the invariants (module docs).
+/// The relative tolerance of the mass invariants (module docs).
 const TOLERANCE: f64 = 1e-6;
+
+/// The relative tolerance of the lifted chain's invariant (module docs).
+const CHAIN_TOLERANCE: f64 = 1e-2;
 
 impl ParticleSystem {
     /// [`Model::check`](crate::model::Model::check) for the particle (module docs).
@@ -73,6 +87,36 @@ impl ParticleSystem {
                     ),
                 ));
             }
+        }
+        self.check_lifted_chain(y)
+    }
+
+    /// The same system, checking the lifted chain's invariant for a chain
+    /// of `density_kg_m` (module docs): only for a chain whose run ends at
+    /// its first apogee.
+    pub(crate) fn lifted_chain(mut self, density_kg_m: f64) -> Self {
+        self.lifted_chain_density_kg_m = Some(density_kg_m);
+        self
+    }
+
+    /// The lifted chain's invariant (module docs).
+    fn check_lifted_chain(&self, y: &DynState) -> Result<(), InvariantViolation> {
+        let (Some(density), Some((_, k))) = (self.lifted_chain_density_kg_m, &self.heap) else {
+            return Ok(());
+        };
+        let k = *k;
+        if !self.active[k] || self.started_at_s[k] != self.config.start_time_s {
+            return Ok(());
+        }
+        let lifted = y[self.transferred + k];
+        let expected = density * (y[0] - self.config.position_m.z);
+        if (lifted - expected).abs() > CHAIN_TOLERANCE * lifted.abs().max(expected.abs()) {
+            return Err(InvariantViolation::new(
+                "transferred_chain = chain_density (x - x0)",
+                format!(
+                    "transferred_chain = {lifted} kg, chain_density (x - x0) = {expected} kg"
+                ),
+            ));
         }
         Ok(())
     }

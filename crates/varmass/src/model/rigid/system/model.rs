@@ -6,8 +6,10 @@
 
 use super::{l_mass, BodyCondition, RigidBodySystem, Role};
 use crate::integrate::{DynState, State};
+use crate::model::simulation::at_least;
 use crate::model::{
-    EventAction, Model, ModelAction, ModelError, ModelEvent, QuantitySpec, StreamKind,
+    EventAction, InvariantViolation, Model, ModelAction, ModelError, ModelEvent, QuantitySpec,
+    StreamKind,
 };
 
 impl RigidBodySystem {
@@ -38,14 +40,29 @@ impl Model for RigidBodySystem {
     /// Elements that are empty (or full) while a stream still drains (or
     /// fills) them, stream laws already ended, and time watches due now:
     /// what coincided with the event that ended the last phase, or holds
-    /// at the start.
+    /// at the start. An element that is empty at the start (within 1e-12
+    /// kg) and that only expelled streams draw is empty there: its streams
+    /// never start, so its emptying is due at the start rather than never
+    /// (a drum whose rope is all unwound by round-off of its initial angle).
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         let y = y.as_slice();
         let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
         self.events.iter().enumerate().find_map(|(i, e)| {
             let holds = match e.role {
                 Role::ElementEmpty(el) => {
-                    self.any_active(el, StreamKind::Expel) && y[l_mass(&self.layout, el)] <= 1e-12
+                    let empty = y[l_mass(&self.layout, el)] <= 1e-12;
+                    let has = |kind| {
+                        self.config
+                            .streams
+                            .iter()
+                            .enumerate()
+                            .any(|(k, s)| self.stream_element[k] == el && s.kind == kind)
+                    };
+                    let at_start = !self.fired[i]
+                        && t == self.config.start_time_s
+                        && has(StreamKind::Expel)
+                        && !has(StreamKind::Absorb);
+                    empty && (self.any_active(el, StreamKind::Expel) || at_start)
                 }
                 Role::ElementFull(el) => {
                     let capacity = self.config.elements[el].capacity_kg;
@@ -69,6 +86,29 @@ impl Model for RigidBodySystem {
             };
             holds.then_some(i)
         })
+    }
+
+    /// Every element's mass in [0, capacity], to 1e-6 of its capacity (an
+    /// element empties at −1e-13 of it, `EMPTY_SLACK`): so the body's mass
+    /// is not negative, nor its inertia of elements (each a mass times a
+    /// fixed shape), nor its kinetic energy.
+    fn check(&self, _t: f64, y: &DynState) -> Result<(), InvariantViolation> {
+        let y = y.as_slice();
+        for (e, element) in self.config.elements.iter().enumerate() {
+            let m = y[l_mass(&self.layout, e)];
+            let capacity = element.capacity_kg;
+            let tolerance = 1e-6 * capacity;
+            if !(at_least(m, 0.0, tolerance) && at_least(capacity, m, tolerance)) {
+                return Err(InvariantViolation::new(
+                    "0 <= element mass <= capacity",
+                    format!(
+                        "the element `{}` holds {m} kg, capacity {capacity} kg",
+                        element.name
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// All streams run from the start, except those drawing from an empty
