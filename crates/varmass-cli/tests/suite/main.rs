@@ -27,6 +27,7 @@ mod error_key_positions;
 mod event_names;
 mod formula_and_ode_allocation;
 mod formula_conditionals;
+mod impulsive_burns_and_invariants;
 mod input_gaps;
 mod interrupted_runs;
 mod launch_rail_scenarios;

@@ -343,14 +343,15 @@ impl DrumSystem {
         if !in_rope(wound) || !in_rope(hanging) || (wound + hanging - m).abs() > tolerance_kg {
             return Err(InvariantViolation::new(
                 "0 <= m_wound_rope, m_hanging_rope <= rope_mass = their sum",
-                format!("m_wound_rope = {wound} kg, m_hanging_rope = {hanging} kg, rope_mass {m} kg"),
+                format!(
+                    "m_wound_rope = {wound} kg, m_hanging_rope = {hanging} kg, rope_mass {m} kg"
+                ),
             ));
         }
         let unwound_m = c.drum_radius_m * y[0];
         let length_m = self.hanging_length_m(y);
         let running = self.rigid.stream_active(0);
-        if !at_least(s, unwound_m, 1e-6 * s)
-            || (running && (unwound_m - length_m).abs() > 1e-6 * s)
+        if !at_least(s, unwound_m, 1e-6 * s) || (running && (unwound_m - length_m).abs() > 1e-6 * s)
         {
             return Err(InvariantViolation::new(
                 "drum_radius phi = hanging length <= rope_length",

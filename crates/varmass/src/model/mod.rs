@@ -48,8 +48,7 @@ pub use rigid::{RigidBody, RigidBodySystem};
 pub use rocket::{Burn, Exhaust, Rocket, Stage, ThrustDirection, STANDARD_GRAVITY_M_S2};
 pub use simulation::{
     simulate, simulate_observed, EventAction, EventHit, InvariantViolation, Model, ModelAction,
-    ModelEvent,
-    ModelObserver, QuantitySpec, RunOutcome, RunStop, MAX_PHASES,
+    ModelEvent, ModelObserver, QuantitySpec, RunOutcome, RunStop, MAX_PHASES,
 };
 pub use stream::{
     MassStream, RateFunction, RateLaw, StateQuantity, StreamKind, StreamVelocity, Table,

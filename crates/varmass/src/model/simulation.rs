@@ -75,8 +75,10 @@ pub trait Model: OdeSystem<State = DynState> {
     /// the step loop; a failure ends the run with
     /// [`SolveError::Invariant`] instead of an answer that would be wrong
     /// (a state that breaks one is no solution of the model, however it
-    /// came about: a step far too long, an event missed). Allocates only
-    /// when it fails.
+    /// came about: a step far too long, an event missed). A terminal
+    /// event's state is checked after its change (which may settle the
+    /// integration's error there), a recorded event's as it is. Allocates
+    /// only when it fails.
     fn check(&self, _t: f64, _y: &DynState) -> Result<(), InvariantViolation> {
         Ok(())
     }
@@ -501,7 +503,6 @@ fn drive<M: Model, O: ModelObserver>(
                 y,
                 quantities,
             });
-            check(model, t, &y)?;
             model.fired(index, t, &mut y);
             if action == EventAction::Stop {
                 let name = model.event(index).name.to_string();
@@ -527,10 +528,13 @@ fn drive<M: Model, O: ModelObserver>(
         stats += outcome.stats;
         let first_new = hits.len();
         for (index, te, ye, quantities) in collect.events.drain(..) {
-            check(model, te, &ye)?;
             let event = model.event(index);
             let name = event.name.to_string();
             if event.action == EventAction::Record {
+                // A terminal event is checked after its change below (a
+                // model may settle round-off there, such as the integrated
+                // error of a burnt mass at a closed-form burnout).
+                check(model, te, &ye)?;
                 // Noted now; the terminal ones fire below, on the state
                 // the phase ended with.
                 let mut noted = ye;

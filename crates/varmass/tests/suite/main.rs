@@ -31,6 +31,7 @@ mod event_location;
 mod flight_invariants;
 mod flight_summary;
 mod gravity_models;
+mod impulsive_burns;
 mod launch_rail;
 mod library_api;
 mod meshcherskiy_particle;

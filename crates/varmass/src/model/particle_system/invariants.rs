@@ -113,9 +113,7 @@ impl ParticleSystem {
         if (lifted - expected).abs() > CHAIN_TOLERANCE * lifted.abs().max(expected.abs()) {
             return Err(InvariantViolation::new(
                 "transferred_chain = chain_density (x - x0)",
-                format!(
-                    "transferred_chain = {lifted} kg, chain_density (x - x0) = {expected} kg"
-                ),
+                format!("transferred_chain = {lifted} kg, chain_density (x - x0) = {expected} kg"),
             ));
         }
         Ok(())
