@@ -576,18 +576,22 @@ impl ParticleSystem {
     /// event, landed on exactly, rather than a zero of the integrated mass
     /// to locate (which costs a dense output and carries the integration
     /// error into the burnout time). With another stream running, the mass
-    /// law is not known in closed form and the emptying stays a state event.
+    /// law is not known in closed form and the emptying stays a state event,
+    /// unless that end lies within round-off of t: the burn is then
+    /// applied at once (`particle_system/impulse.rs`), the other streams
+    /// moving nothing over it.
     fn refresh(&mut self, t: f64, y: &DynState) {
         let running = self.active.iter().filter(|a| **a).count();
         for (k, stream) in self.config.streams.iter().enumerate() {
             self.predicted_end_s[k] = match (&stream.rate, stream.reservoir_kg) {
                 (RateLaw::Exponential { alpha_per_s }, Some(reservoir))
-                    if self.active[k] && running == 1 && stream.kind == StreamKind::Expel =>
+                    if self.active[k] && stream.kind == StreamKind::Expel =>
                 {
                     let remaining = reservoir - y[self.transferred + k];
                     let m = y[self.mass];
                     (remaining > 0.0 && remaining < m && *alpha_per_s > 0.0)
                         .then(|| t - (-remaining / m).ln_1p() / alpha_per_s)
+                        .filter(|&end| running == 1 || impulse::within_round_off(t, end))
                 }
                 _ => None,
             };

@@ -30,7 +30,7 @@ use crate::model::stream::{RateLaw, StreamKind, StreamVelocity};
 
 /// Whether `end_s` lies within round-off of `start_s`: the driver's test
 /// for a time already reached (module docs).
-fn within_round_off(start_s: f64, end_s: f64) -> bool {
+pub(super) fn within_round_off(start_s: f64, end_s: f64) -> bool {
     end_s <= start_s + 4.0 * f64::EPSILON * start_s.abs().max(1.0)
 }
 
@@ -81,7 +81,7 @@ impl ParticleSystem {
             StreamKind::Expel => m0 - moved,
             StreamKind::Absorb => m0 + moved,
         };
-        if !(m1 > 0.0) {
+        if m1.is_nan() || m1 <= 0.0 {
             // The mass invariant reports it.
             y[self.mass] = m1;
             y[self.transferred + k] += moved;

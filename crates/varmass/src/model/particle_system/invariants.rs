@@ -62,7 +62,7 @@ impl ParticleSystem {
             .sum();
         let tolerance = TOLERANCE * (self.config.mass_kg + reservoirs + m.abs());
         let dry = self.config.dry_mass_kg - self.action_dropped_kg;
-        if !(m > 0.0) || !at_least(m, dry, tolerance) {
+        if m.is_nan() || m <= 0.0 || !at_least(m, dry, tolerance) {
             return Err(InvariantViolation::new(
                 "m >= dry_mass > 0",
                 format!(
