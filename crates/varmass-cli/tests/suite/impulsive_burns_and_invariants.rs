@@ -4,7 +4,9 @@
 //! that breaks an invariant at an event or at the end is a failure (exit 1,
 //! with the time and the state) rather than an answer.
 
-use crate::common::{event, number, relative, run_json_text, scratch, varmass_in};
+use crate::common::{
+    event, number, place, refused_at, relative, run_json_text, scratch, varmass_in,
+};
 
 /// A two-stage rocket whose first stage burns its 9 kg in 1e-20 s.
 const ROCKET_WITH_AN_INSTANT_FIRST_STAGE: &str = r#"
@@ -205,5 +207,31 @@ reservoir = 1
     assert_eq!(ran.code, 1, "{}\n{}", ran.stdout, ran.stderr);
     for needle in ["the solve failed at t = 0 s", "`engine` and `vernier`"] {
         assert!(ran.stderr.contains(needle), "{needle}: {}", ran.stderr);
+    }
+}
+
+#[test]
+fn a_rigid_body_stream_that_would_burn_within_round_off_is_refused_at_its_rate() {
+    // A rigid body has no closed form across an instant burn: before, the
+    // core's 5 kg were never burnt and the run ended with exit 0.
+    let example = std::fs::read_to_string(crate::common::example("rigid-body-spin")).unwrap();
+    let old = r#"rate = { law = "constant", rate = 0.2 }"#;
+    assert!(example.contains(old), "the example's core jet moved");
+    for law in [
+        r#"rate = { law = "constant", rate = 5e20, duration = 1e-20 }"#,
+        r#"rate = { law = "exponential", alpha = 1e20 }"#,
+    ] {
+        let text = example.replace(old, law);
+        let (line, column) = place(&text, law);
+        refused_at(
+            "rigid-instant-burn",
+            &text,
+            line,
+            column + "rate = ".len(),
+            &[
+                "rigid_body.streams[0].rate",
+                "within round-off of the start",
+            ],
+        );
     }
 }

@@ -141,3 +141,33 @@ fn a_drum_whose_rope_rounds_to_all_unwound_stops_at_the_start() {
     assert_eq!(r.t, 0.0);
     assert_eq!(r.stats.rhs_evals, 0);
 }
+
+#[test]
+fn an_exponential_burn_with_alpha_1e20_beside_another_stream_is_applied_at_once() {
+    // Alone, q = α m has a predicted end; beside the vent it is a state
+    // event, whose overshoot at α = 1e20 lost 0.125 kg (m below dry).
+    let p = Particle::one_dimensional(0.0, 0.0, 4.0)
+        .dry_mass(0.5)
+        .stream(MassStream::expel(
+            "engine",
+            RateLaw::Exponential { alpha_per_s: 1e20 },
+            StreamVelocity::exhaust_1d(1000.0),
+            3.0,
+        ))
+        .stream(MassStream::expel(
+            "vent",
+            RateLaw::constant(0.1),
+            StreamVelocity::relative_1d(0.0),
+            0.5,
+        ));
+    let r = run(p, 10.0).unwrap();
+    let names: Vec<&str> = r.events.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(names, ["engine empty", "vent empty"]);
+    assert_eq!(r.events[0].t, 0.0);
+    assert!(
+        relative(r.y[1], 1000.0 * 4f64.ln()) < 1e-14,
+        "v = {}",
+        r.y[1]
+    );
+    assert!(relative(r.y[2], 0.5) < 1e-12, "m = {}", r.y[2]);
+}
