@@ -29,6 +29,7 @@ mod event_names;
 mod formula_and_ode_allocation;
 mod formula_conditionals;
 mod grid_size_limits;
+mod impulsive_burns_and_invariants;
 mod input_gaps;
 mod interrupted_runs;
 mod killed_writes;

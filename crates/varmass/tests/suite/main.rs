@@ -32,6 +32,7 @@ mod flight_invariants;
 mod flight_summary;
 mod gravity_models;
 mod integrator_limits;
+mod impulsive_burns;
 mod launch_rail;
 mod library_api;
 mod meshcherskiy_particle;

@@ -17,6 +17,8 @@ use crate::model::error::{finite, non_negative, positive, ModelError};
 use crate::model::force::unique_labels;
 use crate::model::{Force, StreamKind};
 
+mod instant_burn;
+
 /// How the body is held (module docs, "Supports").
 #[derive(Debug, Clone, PartialEq)]
 pub enum Support {
@@ -620,6 +622,7 @@ impl RigidBody {
             }
             JetVelocity::RelativeFunction(_) => {}
         }
+        self.refuse_an_instant_burn(&p, e, s)?;
         match &s.rate {
             BodyRate::Law(law) => law.validate(&p)?,
             BodyRate::Spin {
