@@ -234,9 +234,9 @@ impl Recorder {
                 .actions
                 .iter()
                 .map(|a| summary::ActionEntry {
-                    event: a.event.clone(),
+                    event: a.event.to_string(),
                     t: a.t,
-                    action: a.action.clone(),
+                    action: a.action.to_string(),
                 })
                 .collect(),
             report: serde_json::Map::new(),

@@ -162,14 +162,19 @@ impl ScenarioEvent {
 }
 
 /// An action that ran.
+///
+/// Its texts are shared (`Arc<str>`): a phase's snapshot of the model
+/// copies the log of the actions so far, so a run of n events with actions
+/// copies O(n²) records; shared, a copy is a count, not an allocation (a
+/// run of 10 000 events took 8.7 s with `String`s).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActionRecord {
     /// The event that ran it.
-    pub event: String,
+    pub event: Arc<str>,
     /// When, s.
     pub t: f64,
     /// What it did, in words (with the value set, for a `Set`).
-    pub action: String,
+    pub action: Arc<str>,
 }
 
 #[derive(Clone)]

@@ -254,9 +254,9 @@ impl<M: Model> Augmented<M> {
 
     fn record(&mut self, event: &str, t: f64, action: String) {
         self.log.push(ActionRecord {
-            event: event.to_string(),
+            event: event.into(),
             t,
-            action,
+            action: action.into(),
         });
     }
 
