@@ -235,3 +235,24 @@ fn a_rigid_body_stream_that_would_burn_within_round_off_is_refused_at_its_rate()
         );
     }
 }
+
+#[test]
+fn an_element_emptied_within_a_tiny_step_is_located_before_its_mass_runs_negative() {
+    // A jet draining its element at 9.2e18 kg/s (its 1 kg in 1e-19 s): the
+    // solver's steps near t = 0 shrink to ~1e-19 s, far below the events'
+    // time tolerance (1e-14 max(1, |t|) s), so the root must be located to
+    // a fraction of the step, not anywhere in it (m_bottom = -0.73 kg of
+    // 1 kg, exit 0, before).
+    let text = std::fs::read_to_string(crate::common::example("rigid-body-spin"))
+        .unwrap()
+        .replacen(
+            "element = \"bottom\"\nrate = { law = \"constant\", rate = 0.04 }",
+            "element = \"bottom\"\nrate = { law = \"constant\", rate = 9223372036854775807 }",
+            1,
+        );
+    assert!(text.contains("rate = 9223372036854775807"));
+    let summary = run_json_text("fast-empty", &text);
+    let empty = event(&summary, "bottom empty");
+    let left = number(empty, "/state/m_bottom");
+    assert!(left.abs() <= 1e-9, "m_bottom at its emptying: {left} kg");
+}

@@ -16,14 +16,14 @@ const SEED: u64 = 20_261_218;
 /// project's shared 2-core machine.
 const COUNT: u64 = 30_000;
 
-/// Known findings of this seed, left to the library's model and solver
-/// (docs/testing.md, "Known findings"): an exit-0 run with a mass below
-/// round-off at an event. Case 14459: `drum-rope` with `initial_rate =
-/// 9223372036854775807` ends its `unwound` event with m_wound_rope =
-/// −0.30 kg of 2.3 kg; case 21295: `two-stage` with a first burn of 1e-300 s
-/// stages twice and ends with m = −9900 kg. A known case that stops being a
-/// finding is reported on stderr, to be taken off this list.
-const KNOWN: &[(u64, &str)] = &[(14_459, "negative mass ok"), (21_295, "negative mass ok")];
+/// Known findings of this seed, left to be fixed (docs/testing.md, "Known
+/// findings"): none since the library checks its models' invariants at
+/// every event and applies burns within round-off in closed form (cases
+/// 14459, a drum spun at 9.2e18 rad/s, and 21295, a first stage burning in
+/// 1e-300 s, were exit-0 runs with a negative mass; they are now a solver
+/// failure and a right answer). A known case that stops being a finding is
+/// reported on stderr, to be taken off this list.
+const KNOWN: &[(u64, &str)] = &[];
 
 #[test]
 fn a_fixed_seed_of_mutated_examples_gives_no_finding() {

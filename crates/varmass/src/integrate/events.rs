@@ -83,7 +83,14 @@ impl<S: State> Solver<S> {
                     } else {
                         t_old.abs().min(t_new.abs())
                     };
-                    let tol = 0.5 * event_tol * smallest_t.max(1.0);
+                    // And at most 1e-9 of the step: a step far shorter
+                    // than the time tolerance (a mass emptied at 1e19 kg/s
+                    // near t = 0, steps of 1e-19 s) would otherwise put the
+                    // root anywhere in it, past the zero, where the state has
+                    // run on (a negative mass). Normal steps (longer than
+                    // 1e-5 max(1, |t|) s) keep the time tolerance.
+                    let tol =
+                        (0.5 * event_tol * smallest_t.max(1.0)).min(1e-9 * (t_new - t_old).abs());
                     let dense = &run.dense;
                     let y_probe = &mut run.work.y_stage;
                     let (t_root, evals) = brent(
