@@ -256,3 +256,23 @@ fn an_element_emptied_within_a_tiny_step_is_located_before_its_mass_runs_negativ
     let left = number(empty, "/state/m_bottom");
     assert!(left.abs() <= 1e-9, "m_bottom at its emptying: {left} kg");
 }
+
+#[test]
+fn a_state_that_is_not_finite_at_an_event_fails_the_run() {
+    // An exhaust of 1e308 m/s: the thrust overflows, and the rail's exit is
+    // found with v = NaN (exit 0 with `vx = NaN` before).
+    let text = std::fs::read_to_string(crate::common::example("rigid-body-rail"))
+        .unwrap()
+        .replacen("relative = [0, 0, -800]", "relative = [0, 0, -1e308]", 1);
+    assert!(text.contains("-1e308"));
+    let dir = scratch("non-finite-state");
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let ran = varmass_in(&dir, &["run", "s.toml"]);
+    assert_eq!(ran.code, 1, "{}", ran.stderr);
+    assert!(
+        ran.stderr.contains("`the state is finite` (`vx` is NaN)"),
+        "{}",
+        ran.stderr
+    );
+    assert!(ran.stderr.contains("state there:"), "{}", ran.stderr);
+}

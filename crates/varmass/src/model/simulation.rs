@@ -113,6 +113,35 @@ pub trait Model: OdeSystem<State = DynState> {
     }
 }
 
+/// The invariants every state must keep, whatever the model: a finite
+/// time and state (a NaN or an infinity reached between the solver's
+/// checks of the derivative, at an event's change, say, is no answer), then
+/// the model's own ([`Model::check`]).
+fn invariants<M: Model>(model: &M, t: f64, y: &DynState) -> Result<(), InvariantViolation> {
+    if let Some((k, value)) = y
+        .as_slice()
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+    {
+        return Err(InvariantViolation::new(
+            "the state is finite",
+            // Names only on failure (they allocate).
+            match model.state_names().get(k) {
+                Some(name) => format!("`{name}` is {value}"),
+                None => format!("component {k} is {value}"),
+            },
+        ));
+    }
+    if !t.is_finite() {
+        return Err(InvariantViolation::new(
+            "the time is finite",
+            format!("t = {t}"),
+        ));
+    }
+    model.check(t, y)
+}
+
 /// A model's invariant that fails ([`Model::check`]): which one, and by how
 /// much.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -468,7 +497,7 @@ fn drive<M: Model, O: ModelObserver>(
     let mut hits = Vec::new();
     // Every way out checks the model's invariants at the final state
     // (`Model::check`).
-    let finish = |model: &M, hits, t, y, stop, stats, phases| match model.check(t, &y) {
+    let finish = |model: &M, hits, t, y, stop, stats, phases| match invariants(model, t, &y) {
         Ok(()) => Ok(RunOutcome {
             events: hits,
             t,
@@ -479,7 +508,7 @@ fn drive<M: Model, O: ModelObserver>(
         }),
         Err(violation) => Err(violation.at(t, y)),
     };
-    let check = |model: &M, t: f64, y: &DynState| model.check(t, y).map_err(|v| v.at(t, *y));
+    let check = |model: &M, t: f64, y: &DynState| invariants(model, t, y).map_err(|v| v.at(t, *y));
     loop {
         // Events that already hold here (due at the start, or simultaneous
         // with the terminal event that ended the last phase).
