@@ -184,9 +184,25 @@ fn is_root() -> bool {
 fn a_read_only_parent_is_refused_and_nothing_is_left() {
     use std::os::unix::fs::PermissionsExt;
     if is_root() {
-        // Root writes into a read-only folder: nothing to check here (the
-        // parent that is a file, above, takes the same path of the code).
-        eprintln!("running as root: a read-only folder is writable; not checked");
+        // Root writes into a read-only folder; sysfs refuses even root a new
+        // folder (EPERM), so it stands for a parent that may not be written.
+        let sys = std::path::Path::new("/sys/varmass-test-out");
+        let refused = |e: std::io::Error| {
+            matches!(
+                e.kind(),
+                std::io::ErrorKind::PermissionDenied | std::io::ErrorKind::ReadOnlyFilesystem
+            )
+        };
+        if fs::create_dir(sys).is_err_and(refused) {
+            let dir = scratch("parent-sysfs");
+            fs::write(dir.join("short.toml"), SHORT).unwrap();
+            let ran = varmass_in(&dir, &["run", "short.toml", "--out", sys.to_str().unwrap()]);
+            assert_eq!(ran.code, 2, "{}", ran.stderr);
+            assert!(!sys.exists());
+        } else {
+            // The parent that is a file, above, takes the same path of the code.
+            eprintln!("running as root without sysfs: a read-only parent is not checked");
+        }
         return;
     }
     let dir = scratch("parent-read-only");
