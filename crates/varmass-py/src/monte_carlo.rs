@@ -15,11 +15,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use varmass_cli::cli::{McArgs, Tolerances};
 use varmass_cli::commands::mc::execute;
-use varmass_cli::monte_carlo::merge::merge as merge_shards;
+use varmass_cli::commands::mc_merge::merge_into;
 use varmass_cli::monte_carlo::shard::Shard;
 use varmass_cli::monte_carlo::stop_rule::StopRule;
 use varmass_cli::output::interrupt;
-use varmass_cli::output::Staging;
 
 use crate::errors::to_python;
 use crate::scenario::Scenario;
@@ -86,19 +85,7 @@ pub fn monte_carlo(
 pub fn merge(py: Python<'_>, dirs: Vec<PathBuf>, out: PathBuf) -> PyResult<String> {
     let outcome = run_watched(
         py,
-        move || -> anyhow::Result<String> {
-            let staging = Staging::new(&out)?;
-            let summary = merge_shards(&dirs, Some(staging.path()))?;
-            let json = serde_json::to_string_pretty(&summary.json)? + "\n";
-            std::fs::write(
-                staging
-                    .path()
-                    .join(varmass_cli::monte_carlo::report::SUMMARY_FILE),
-                &json,
-            )?;
-            staging.commit()?;
-            Ok(json)
-        },
+        move || -> anyhow::Result<String> { Ok(merge_into(&dirs, Some(&out))?.1) },
         || {},
         true,
     )?;

@@ -224,11 +224,12 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
         }
         None => None,
     };
+    let inputs = InputColumn::of(&context.plan.entries);
     #[cfg(feature = "parquet")]
     let mut parquet = match &staging {
         Some(s) => Some(ParquetWriter::create(
             &s.path().join(PARQUET_FILE),
-            &InputColumn::of(&context.plan.entries),
+            &inputs,
             &context.columns,
         )?),
         None => None,
@@ -241,7 +242,6 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
         Some(rule) => Some(StopCheck::new(rule.clone(), stop_column(args, &context)?)),
         None => None,
     };
-    let inputs = InputColumn::of(&context.plan.entries);
     let mut tally = Tally::new(&inputs, &context.columns, nominal_cells);
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)

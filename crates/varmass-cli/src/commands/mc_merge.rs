@@ -11,16 +11,28 @@ use crate::monte_carlo::merge::merge;
 use crate::monte_carlo::report::SUMMARY_FILE;
 use crate::output::Staging;
 
-/// Merges the shards named by `args`.
-pub fn mc_merge(args: &McMergeArgs) -> Result<()> {
-    let staging = args.out.as_deref().map(Staging::new).transpose()?;
-    let summary = merge(&args.dirs, staging.as_ref().map(Staging::path))?;
+/// Merges the shards' folders `dirs`, written (the table, the plots and
+/// `mc_summary.json`) through a staged `out` when given; gives the merged
+/// summary and its JSON text. `varmass mc-merge` and the Python bindings'
+/// `merge`.
+pub fn merge_into(
+    dirs: &[std::path::PathBuf],
+    out: Option<&std::path::Path>,
+) -> Result<(crate::monte_carlo::report::McSummary, String)> {
+    let staging = out.map(Staging::new).transpose()?;
+    let summary = merge(dirs, staging.as_ref().map(Staging::path))?;
     let json = serde_json::to_string_pretty(&summary.json)? + "\n";
     if let Some(staging) = staging {
         let path = staging.path().join(SUMMARY_FILE);
         std::fs::write(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
         staging.commit()?;
     }
+    Ok((summary, json))
+}
+
+/// Merges the shards named by `args`.
+pub fn mc_merge(args: &McMergeArgs) -> Result<()> {
+    let (summary, json) = merge_into(&args.dirs, args.out.as_deref())?;
     let text = if args.json {
         json
     } else {

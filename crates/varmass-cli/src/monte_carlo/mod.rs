@@ -8,8 +8,8 @@
 //! order ([`runner`]); the table is streamed to `samples.csv` ([`table`])
 //! with the columns of the nominal run ([`columns`]), and the statistics
 //! go to `mc_summary.json` and the text summary ([`report`]; the values
-//! wait for them in a [`column_store`], which goes to temporary files past
-//! a quarter of a million values, so memory stays flat). A run may be
+//! wait for them in a [`column_store`], which goes to temporary files once
+//! all its columns hold 2^21 values, so memory stays flat). A run may be
 //! one block of the samples ([`shard`]), joined with the others by
 //! `varmass mc-merge` ([`merge`]), and may stop once an output's standard
 //! error is small enough ([`stop_rule`]). With `--out`, the plots

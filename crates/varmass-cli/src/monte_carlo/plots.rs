@@ -83,24 +83,20 @@ struct Landing {
     points: Kept<(f32, f32)>,
 }
 
-/// The running mean of one column, by Welford's updates.
+/// The running mean of one column (the library's Welford moments) and its
+/// curve.
 #[derive(Debug, Clone, Default)]
 struct RunningMean {
     label: String,
     column: usize,
-    count: u64,
-    mean: f64,
-    squares: f64,
+    moments: varmass::dispersion::RunningMoments,
     /// (count, mean, standard error) after some of the samples.
     curve: Kept<(u64, f64, f64)>,
 }
 
 impl RunningMean {
     fn add(&mut self, value: f64) {
-        self.count += 1;
-        let delta = value - self.mean;
-        self.mean += delta / self.count as f64;
-        self.squares += delta * (value - self.mean);
+        self.moments.push(value);
         if let Some(point) = self.point() {
             self.curve.push(point);
         }
@@ -108,10 +104,8 @@ impl RunningMean {
 
     /// The current (count, mean, standard error), from two samples on.
     fn point(&self) -> Option<(u64, f64, f64)> {
-        (self.count >= 2).then(|| {
-            let n = self.count as f64;
-            (self.count, self.mean, (self.squares / (n - 1.0) / n).sqrt())
-        })
+        let m = &self.moments;
+        (m.count() >= 2).then(|| (m.count(), m.mean(), m.standard_error()))
     }
 }
 

@@ -39,12 +39,9 @@ pub enum Flow {
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Ending {
-    /// Rows handed on.
-    pub delivered: u64,
-    /// Whether an interruption stopped the run before the range was done.
+    /// Whether an interruption stopped the run before the range was done
+    /// (not the receiver's [`Flow::Stop`]).
     pub interrupted: bool,
-    /// Whether the receiver stopped it.
-    pub stopped: bool,
 }
 
 /// Runs samples `range` of `context` on `threads` threads, passing each
@@ -117,11 +114,8 @@ pub fn run(
         }
     });
     outcome?;
-    let delivered = expected - range.start;
     Ok(Ending {
-        delivered,
         interrupted: !stopped && expected < range.end,
-        stopped,
     })
 }
 

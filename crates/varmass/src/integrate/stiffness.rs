@@ -11,8 +11,10 @@
 //! As in Hairer's codes, the test runs every 1000 accepted steps, and at
 //! every step once it has seen one stiff-looking step; 15 stiff-looking
 //! steps make the problem look stiff, 6 in a row that do not reset the
-//! count and the verdict. The solver only remembers the verdict, to say so if the solve
-//! fails for lack of steps.
+//! count and the verdict. The solver keeps the verdict, to say so if the solve
+//! fails for lack of steps; and for a system that declares it may turn stiff
+//! it tests every step, and after [`SWITCH_STEPS`] stiff-looking steps
+//! ([`StiffnessTest::switch_due`]) goes on with the stiff method.
 
 use super::options::Method;
 use super::stages::Work;
@@ -49,9 +51,9 @@ impl StiffnessTest {
     /// After the accepted step `accepted` (counting from 1) of length `h`
     /// by `method`, with its stages in `w` and f(t + h, y_new) in place
     /// (the FSAL stage).
-    #[inline]
     /// With `every_step`, the test runs after every step (a solve that
     /// may switch to a stiff method).
+    #[inline]
     pub fn after_step<S: State>(
         &mut self,
         method: Method,

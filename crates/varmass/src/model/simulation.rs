@@ -336,6 +336,19 @@ pub struct RunOutcome {
     pub phases: u32,
 }
 
+/// The driver's test for a time already reached at `now_s`: `time_s` lies
+/// at most 4 ε max(|now|, 1 s) after it, so no step could reach it (t + h
+/// rounds to t). Every model's `pending` and the instant-burn rules use
+/// this one test, so that they agree on what "now" is.
+pub(crate) fn reached(time_s: f64, now_s: f64) -> bool {
+    time_s <= now_s + round_off_s(now_s)
+}
+
+/// The round-off of a time `now_s` that [`reached`] allows, s.
+pub(crate) fn round_off_s(now_s: f64) -> f64 {
+    4.0 * f64::EPSILON * now_s.abs().max(1.0)
+}
+
 /// Most phases in one run, against a model whose transitions never end.
 pub const MAX_PHASES: u32 = 10_000;
 

@@ -221,6 +221,8 @@ impl BatesGrains {
     /// dR_i/ds = 1, dh/ds = −2:
     /// dI11/ds = (dm_p/ds)[(R_o² + R_i²)/4 + h²/12 + Σd²/N] + m_p (R_i/2 − h/3),
     /// dI33/ds = ½ (dm_p/ds)(R_o² + R_i²) + m_p R_i.
+    /// This is (V.61)'s dI_own,p/dm. Axes: the grains' principal axes about
+    /// their common centre (1, 2 transverse, 3 along the motor's axis).
     /// Zero when no surface burns (A_b = 0, where m_p does not change).
     pub fn inertia_mass_derivative_m2(&self, state: &GrainState) -> (f64, f64) {
         let mass_rate = -self.density_kg_m3 * state.burn_area_m2; // dm_p/ds, kg/m

@@ -10,7 +10,8 @@
 
 use varmass::integrate::{Method, OdeSystem, Options, Recorder, Solver};
 
-struct Smooth;
+/// y' = y cos t, y(0) = 1: y = exp(sin t) (also RODAS's order test).
+pub(crate) struct Smooth;
 
 impl OdeSystem for Smooth {
     type State = [f64; 1];
@@ -30,7 +31,7 @@ fn error(y: &[f64; 1], t: f64) -> f64 {
 }
 
 /// Least-squares slope of log(e) against log(h).
-fn slope(points: &[(f64, f64)]) -> f64 {
+pub(crate) fn slope(points: &[(f64, f64)]) -> f64 {
     let n = points.len() as f64;
     let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
     for &(h, e) in points {

@@ -4,6 +4,7 @@
 //! DOP853 on a non-stiff problem, events located on its dense output, and
 //! the per-solve choice of the method by the system's hint.
 
+use crate::convergence_orders::{slope, Smooth};
 use varmass::integrate::{
     Crossing, EventSpec, Method, OdeSystem, Options, Recorder, Solver, StopReason,
 };
@@ -16,31 +17,6 @@ impl OdeSystem for Rational {
     type State = [f64; 1];
     fn rhs(&mut self, t: f64, y: &[f64; 1], dydt: &mut [f64; 1]) {
         dydt[0] = -2.0 * t * y[0] * y[0];
-    }
-}
-
-/// Least-squares slope of log(e) against log(h).
-fn slope(points: &[(f64, f64)]) -> f64 {
-    let n = points.len() as f64;
-    let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
-    for &(h, e) in points {
-        let (x, y) = (h.ln(), e.ln());
-        sx += x;
-        sy += y;
-        sxx += x * x;
-        sxy += x * y;
-    }
-    (n * sxy - sx * sy) / (n * sxx - sx * sx)
-}
-
-/// y' = y cos t, y(0) = 1: y = exp(sin t), entire (the problem of
-/// `convergence_orders.rs`).
-struct Smooth;
-
-impl OdeSystem for Smooth {
-    type State = [f64; 1];
-    fn rhs(&mut self, t: f64, y: &[f64; 1], dydt: &mut [f64; 1]) {
-        dydt[0] = y[0] * t.cos();
     }
 }
 

@@ -467,7 +467,7 @@ impl<M: Model> Model for Augmented<M> {
         if let Some(i) = pending {
             return Some(i);
         }
-        let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
+        let at = |time: f64| crate::model::simulation::reached(time, t);
         (0..self.events.len())
             .find(|&j| match &self.events[j].trigger {
                 _ if self.spent(j) => false,

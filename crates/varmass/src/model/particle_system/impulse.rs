@@ -15,7 +15,11 @@
 //! the reservoir) or, for an exponential law, the rest of the reservoir;
 //! the velocity follows from the momentum balance across the burn with the
 //! impulse of the finite forces over the vanishing interval neglected, and
-//! the position does not change.
+//! the position does not change. Frames: v, v0, v1 and an absolute stream
+//! velocity u are in the particle's inertial frame (z up); a relative
+//! velocity w is the stream's velocity relative to the particle, so the
+//! expelled mass leaves at v + w (w along −z: exhaust down, thrust up, as
+//! in (8.29)).
 //!
 //! No closed form exists for a velocity given as a function, for a velocity
 //! along v that would pass through zero during the burn, or for two such
@@ -31,7 +35,7 @@ use crate::model::stream::{RateLaw, StreamKind, StreamVelocity};
 /// Whether `end_s` lies within round-off of `start_s`: the driver's test
 /// for a time already reached (module docs).
 pub(super) fn within_round_off(start_s: f64, end_s: f64) -> bool {
-    end_s <= start_s + 4.0 * f64::EPSILON * start_s.abs().max(1.0)
+    crate::model::simulation::reached(end_s, start_s)
 }
 
 impl ParticleSystem {

@@ -22,7 +22,7 @@ impl RigidBody {
         s: &BodyStream,
     ) -> Result<(), ModelError> {
         let t0 = self.start_time_s;
-        let round_off = 4.0 * f64::EPSILON * t0.abs().max(1.0);
+        let round_off = crate::model::simulation::round_off_s(t0);
         let element = self.elements[e].mass_kg;
         let total = self.dry.mass_kg + self.elements.iter().map(|el| el.mass_kg).sum::<f64>();
         let duration = match &s.rate {

@@ -46,7 +46,7 @@ impl Model for RigidBodySystem {
     /// (a drum whose rope is all unwound by round-off of its initial angle).
     fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
         let y = y.as_slice();
-        let at = |time: f64| time <= t + 4.0 * f64::EPSILON * t.abs().max(1.0);
+        let at = |time: f64| crate::model::simulation::reached(time, t);
         self.events.iter().enumerate().find_map(|(i, e)| {
             let holds = match e.role {
                 Role::ElementEmpty(el) => {
