@@ -350,6 +350,12 @@ impl RunObserver for Recorder {
         true
     }
 
+    /// None, for a recorder of a Monte Carlo sample (`for_outputs`) that
+    /// keeps no rows: it reads the samples' times alone (the progress).
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        (self.lean && !self.keeps_rows()).then_some(&[])
+    }
+
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.progress.update(t);
         if self.initial.is_none() && !self.lean {

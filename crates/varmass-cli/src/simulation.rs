@@ -41,6 +41,13 @@ pub trait RunObserver {
     /// Whether [`sample`](Self::sample) is wanted; when false the model
     /// solves with events only (the fastest path, used by `bench`).
     fn wants_samples(&self) -> bool;
+    /// The quantities [`sample`](Self::sample) reads, as indices into
+    /// [`Simulation::quantities`], when not all of them (the others are not
+    /// evaluated at samples and hold stale values); events carry them all.
+    /// `None` (the default): all of them.
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        None
+    }
     /// One point of the trajectory, with the model's quantities
     /// ([`Simulation::quantities`]; empty when the kind has none).
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]);

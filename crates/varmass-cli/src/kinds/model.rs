@@ -502,6 +502,9 @@ impl ModelObserver for ModelForward<'_> {
     fn wants_quantities(&self) -> bool {
         self.inner.wants_samples()
     }
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        self.inner.sample_quantities()
+    }
     fn sample(&mut self, t: f64, y: &DynState, quantities: &[f64]) {
         self.inner.sample(t, y.as_slice(), quantities);
     }

@@ -267,10 +267,7 @@ impl Simulation for RocketFlightSimulation {
                 t: self.span.0,
                 state: Vec::new(),
             })?;
-        let mut summarizing = report::Summarizing {
-            inner: observer,
-            summarizer,
-        };
+        let mut summarizing = report::Summarizing::new(observer, summarizer);
         let end = self.runner.run(
             self.span.1,
             &self.variables,

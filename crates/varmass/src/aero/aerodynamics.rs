@@ -4,6 +4,7 @@
 
 use super::drag::DragCurve;
 use super::error::{positive, AeroError};
+use super::fins::FinPlanform;
 use super::surface::{Air, BodyMotion, Load, Surface, SurfaceConstants};
 use crate::math::Vec3;
 
@@ -30,6 +31,11 @@ pub struct Aerodynamics {
     /// computed once at build: its centre of pressure, its CNα(M) reduced
     /// to its Mach-dependent part, the fins' roll coefficients.
     cached: Vec<SurfaceConstants>,
+    /// Each surface's fin planform (`None` for a body), derived once for
+    /// the centre of pressure at a Mach number.
+    planforms: Vec<Option<FinPlanform>>,
+    /// The centre of pressure at M = 0 (the static margin's), m.
+    static_center_of_pressure_m: Option<f64>,
     power_on_drag: DragCurve,
     power_off_drag: DragCurve,
 }
@@ -71,13 +77,18 @@ impl AerodynamicsBuilder {
             .iter()
             .map(|surface| surface.constants(self.reference_radius_m))
             .collect();
-        Ok(Aerodynamics {
+        let planforms = self.surfaces.iter().map(Surface::fin_planform).collect();
+        let mut aerodynamics = Aerodynamics {
             reference_radius_m: self.reference_radius_m,
             surfaces: self.surfaces,
             cached,
+            planforms,
+            static_center_of_pressure_m: None,
             power_on_drag: self.power_on_drag.unwrap_or_else(no_drag),
             power_off_drag: self.power_off_drag.unwrap_or_else(no_drag),
-        })
+        };
+        aerodynamics.static_center_of_pressure_m = aerodynamics.center_of_pressure_m(0.0);
+        Ok(aerodynamics)
     }
 }
 
@@ -128,8 +139,9 @@ impl Aerodynamics {
     /// Σ CNα_i(M) x_i / Σ CNα_i(M). `None` when Σ CNα_i = 0 (no surfaces).
     pub fn center_of_pressure_m(&self, mach: f64) -> Option<f64> {
         let (mut slope, mut moment) = (0.0, 0.0);
-        for (surface, cached) in self.surfaces.iter().zip(&self.cached) {
-            let slope_i = surface.normal_force_slope(mach, self.reference_radius_m);
+        let surfaces = self.surfaces.iter().zip(&self.planforms);
+        for ((surface, planform), cached) in surfaces.zip(&self.cached) {
+            let slope_i = surface.slope_given(planform.as_ref(), mach, self.reference_radius_m);
             slope += slope_i;
             moment += slope_i * cached.center_of_pressure_m;
         }
@@ -147,7 +159,8 @@ impl Aerodynamics {
     /// The static margin in calibres, the stability margin at M = 0
     /// (RocketPy's `static_margin(t)`, with the centre of mass at t) (V.58).
     pub fn static_margin_calibers(&self, center_of_mass_m: f64) -> Option<f64> {
-        self.stability_margin_calibers(center_of_mass_m, 0.0)
+        self.static_center_of_pressure_m
+            .map(|cp| (center_of_mass_m - cp) / (2.0 * self.reference_radius_m))
     }
 
     /// The drag, body axes, N (V.59): −½ ρ |v|² A_ref C_d(|v|/a) k(cos α) ẑ,

@@ -121,7 +121,7 @@ impl Surface {
     }
 
     /// CNα with the fins' planform already computed (`None` for a body).
-    fn slope_given(
+    pub(crate) fn slope_given(
         &self,
         planform: Option<&FinPlanform>,
         mach: f64,

@@ -98,57 +98,87 @@ pub(super) fn flight_report(inputs: ReportInputs) -> BodyReport {
         .collect();
     BodyReport {
         specs,
-        function: Arc::new(move |k: &BodyKinematics<'_>, out: &mut [f64]| {
-            write_report(&inputs, k, out)
-        }),
+        function: Arc::new(
+            move |k: &BodyKinematics<'_>, out: &mut [f64], flags: Option<&[bool]>| {
+                write_report(&inputs, k, out, flags)
+            },
+        ),
     }
 }
 
-fn write_report(inputs: &ReportInputs, k: &BodyKinematics<'_>, out: &mut [f64]) {
+/// The report into `out`, each value only when `flags` (one per name of
+/// [`FLIGHT_QUANTITIES`]; `None`: all) wants it, and what it needs only
+/// then: the air at the centre of mass for the air data and the margins at
+/// the current Mach number, the aerodynamic load for its split, the Euler
+/// angles.
+fn write_report(
+    inputs: &ReportInputs,
+    k: &BodyKinematics<'_>,
+    out: &mut [f64],
+    flags: Option<&[bool]>,
+) {
+    let len = out.len();
+    let wants = |i: usize| i < len && flags.is_none_or(|f| f.get(i) != Some(&false));
+    let any = |range: std::ops::Range<usize>| range.into_iter().any(wants);
+    let mut values = [f64::NAN; FLIGHT_QUANTITIES.len()];
     let dry = inputs.dry_centre_m;
-    let dry_position = k.position_m + k.rotation * dry;
-    let dry_velocity = k.point_velocity_m_s(&dry);
-    let c = k.centre_of_mass_m;
-    let (motion, air, propulsion) = inputs.air.at(k);
-    let air_velocity = motion.air_velocity_m_s;
-    let air_speed = air_velocity.norm();
-    let mach = air_speed / air.speed_of_sound_m_s;
-    let angle_of_attack = if air_speed > 1e-6 {
-        (air_velocity.z / air_speed)
-            .clamp(-1.0, 1.0)
-            .acos()
-            .to_degrees()
-    } else {
-        0.0
-    };
-    let aero = &inputs.air.aerodynamics;
-    let load = aero.load(&motion, &air, propulsion);
-    let axis = k.rotation * Vec3::new(0.0, 0.0, 1.0);
     let horizontal = |v: Vec3| (v.x * v.x + v.y * v.y).sqrt();
-    let q = k.attitude.quaternion();
-    let euler = euler_angles_deg([q.w, q.i, q.j, q.k]);
-    let values = [
-        dry_position.z,
-        dry_position.z + inputs.air.environment.elevation_m(),
-        dry_velocity.norm(),
-        dry_velocity.z,
-        mach,
-        0.5 * air.density_kg_m3 * air_speed * air_speed,
-        angle_of_attack,
-        aero.static_margin_calibers(c.z).unwrap_or(f64::NAN),
-        aero.stability_margin_calibers(c.z, mach)
-            .unwrap_or(f64::NAN),
-        aero.center_of_pressure_m(mach).unwrap_or(f64::NAN),
-        -load.force_n.z,
-        horizontal(load.force_n),
-        load.moment_n_m.norm(),
-        axis.z.atan2(horizontal(axis)).to_degrees(),
-        dry_velocity.z.atan2(horizontal(dry_velocity)).to_degrees(),
-        euler[0],
-        euler[1],
-        euler[2],
-    ];
-    for (slot, value) in out.iter_mut().zip(values) {
-        *slot = value;
+    if any(0..2) {
+        let dry_position = k.position_m + k.rotation * dry;
+        values[0] = dry_position.z;
+        values[1] = dry_position.z + inputs.air.environment.elevation_m();
+    }
+    if any(2..4) || wants(14) {
+        let dry_velocity = k.point_velocity_m_s(&dry);
+        values[2] = dry_velocity.norm();
+        values[3] = dry_velocity.z;
+        values[14] = dry_velocity.z.atan2(horizontal(dry_velocity)).to_degrees();
+    }
+    let c = k.centre_of_mass_m;
+    let aero = &inputs.air.aerodynamics;
+    values[7] = aero.static_margin_calibers(c.z).unwrap_or(f64::NAN);
+    if any(4..7) || any(8..13) {
+        let (motion, air, propulsion) = inputs.air.at(k);
+        let air_velocity = motion.air_velocity_m_s;
+        let air_speed = air_velocity.norm();
+        let mach = air_speed / air.speed_of_sound_m_s;
+        values[4] = mach;
+        values[5] = 0.5 * air.density_kg_m3 * air_speed * air_speed;
+        values[6] = if air_speed > 1e-6 {
+            (air_velocity.z / air_speed)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees()
+        } else {
+            0.0
+        };
+        if wants(8) {
+            values[8] = aero
+                .stability_margin_calibers(c.z, mach)
+                .unwrap_or(f64::NAN);
+        }
+        if wants(9) {
+            values[9] = aero.center_of_pressure_m(mach).unwrap_or(f64::NAN);
+        }
+        if any(10..13) {
+            let load = aero.load(&motion, &air, propulsion);
+            values[10] = -load.force_n.z;
+            values[11] = horizontal(load.force_n);
+            values[12] = load.moment_n_m.norm();
+        }
+    }
+    if wants(13) {
+        let axis = k.rotation * Vec3::new(0.0, 0.0, 1.0);
+        values[13] = axis.z.atan2(horizontal(axis)).to_degrees();
+    }
+    if any(15..18) {
+        let q = k.attitude.quaternion();
+        let euler = euler_angles_deg([q.w, q.i, q.j, q.k]);
+        values[15..18].copy_from_slice(&euler);
+    }
+    for (i, value) in values.into_iter().enumerate() {
+        if wants(i) {
+            out[i] = value;
+        }
     }
 }

@@ -115,6 +115,17 @@ struct Columns {
     acceleration: [usize; 3],
 }
 
+/// The flight quantities [`FlightSummarizer::sample`] reads at every point.
+const SAMPLED: [&str; 7] = [
+    "speed",
+    "vertical_speed",
+    "mach",
+    "dynamic_pressure",
+    "angle_of_attack",
+    "static_margin",
+    "stability_margin",
+];
+
 /// Gathers a [`FlightSummary`] from a run's points and events.
 #[derive(Debug, Clone)]
 pub struct FlightSummarizer {
@@ -280,6 +291,20 @@ impl FlightSummarizer {
         }
     }
 
+    /// The indices (in the `names` it was made with) of the quantities
+    /// that [`sample`](Self::sample) reads: the speeds, Mach number,
+    /// dynamic pressure, angle of attack, margins and acceleration (for a
+    /// run that evaluates only those at every step,
+    /// [`ModelObserver::sample_quantities`]; events read them all).
+    pub fn sample_quantities(&self) -> Vec<usize> {
+        let mut read: Vec<usize> = SAMPLED
+            .iter()
+            .map(|name| self.columns.flight + flight_quantity(name))
+            .collect();
+        read.extend(self.columns.acceleration);
+        read
+    }
+
     /// The summary, with its warnings.
     pub fn finish(mut self) -> FlightSummary {
         let s = &mut self.summary;
@@ -339,11 +364,16 @@ fn raise(slot: &mut Option<Extreme>, t: f64, value: f64) {
 /// Feeds every accepted step's quantities to a summarizer.
 struct Feed<'a> {
     summarizer: &'a mut FlightSummarizer,
+    /// What it reads at every step.
+    read: Vec<usize>,
 }
 
 impl ModelObserver for Feed<'_> {
     fn wants_quantities(&self) -> bool {
         true
+    }
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        Some(&self.read)
     }
     fn sample(&mut self, t: f64, _y: &DynState, quantities: &[f64]) {
         self.summarizer.sample(t, quantities);
@@ -360,12 +390,14 @@ impl Flight {
         t_end_s: f64,
     ) -> Result<(RunOutcome, FlightSummary), Box<SolveError<DynState>>> {
         let mut summarizer = self.summarizer();
+        let read = summarizer.sample_quantities();
         let run = simulate_observed(
             &mut self.model,
             solver,
             t_end_s,
             &mut Feed {
                 summarizer: &mut summarizer,
+                read,
             },
         )?;
         for event in &run.events {

@@ -158,7 +158,13 @@ impl<S: State> Solver<S> {
         }
         self.emit_grid_until(sys, run, t_new, y_new, t_new, stepped);
         if run.mode == OutputMode::EveryStep {
-            run.observer.sample(t_new, y_new);
+            if stepped {
+                let slot = self.method.derivative_slot();
+                run.observer
+                    .sample_with_derivative(t_new, y_new, &run.work.k[slot]);
+            } else {
+                run.observer.sample(t_new, y_new);
+            }
         }
         if t_new == t_end {
             run.work.y_stage.assign_from(y_new);

@@ -257,7 +257,7 @@ impl<S: State> Solver<S> {
             }
         }
         match run.mode {
-            OutputMode::EveryStep => run.observer.sample(t, &y),
+            OutputMode::EveryStep => run.observer.sample_with_derivative(t, &y, &run.work.k[0]),
             OutputMode::Grid => Self::emit_grid_at(run, t, &y),
             OutputMode::EventsOnly => {}
         }

@@ -186,6 +186,14 @@ pub trait Observer<S> {
     /// One sample of the solution.
     fn sample(&mut self, _t: f64, _y: &S) {}
 
+    /// The sample at the end of an accepted step, with the derivative
+    /// f(t, y) there (the method's last stage, computed for the next step
+    /// anyway), for an observer that reads quantities made of it. The
+    /// default forgets the derivative and calls [`sample`](Self::sample).
+    fn sample_with_derivative(&mut self, t: f64, y: &S, _derivative: &S) {
+        self.sample(t, y);
+    }
+
     /// One event, in time order.
     fn event(&mut self, _record: &EventRecord<S>) {}
 }

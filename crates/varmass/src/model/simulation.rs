@@ -96,6 +96,26 @@ pub trait Model: OdeSystem<State = DynState> {
     /// Not called by the step loop unless a scenario's function reads a
     /// quantity.
     fn evaluate_quantities(&mut self, _t: f64, _y: &DynState, _out: &mut [f64]) {}
+    /// [`evaluate_quantities`](Self::evaluate_quantities) for a reader of
+    /// some of them: each quantity whose flag in `wanted` (one per
+    /// quantity) is true is written as `evaluate_quantities` writes it; the
+    /// others may be left as they were. `derivative`, when given, is the
+    /// right-hand side at (t, y) (the integrator's last stage), which a
+    /// model may take for the quantities made of it (accelerations) instead
+    /// of evaluating its own: the same numbers, up to the round-off of a
+    /// right-hand side that takes a shortcut (the rigid body's held
+    /// attitude, (V.29)). The default writes them all.
+    fn evaluate_wanted_quantities(
+        &mut self,
+        t: f64,
+        y: &DynState,
+        derivative: Option<&DynState>,
+        wanted: &[bool],
+        out: &mut [f64],
+    ) {
+        let _ = (derivative, wanted);
+        self.evaluate_quantities(t, y, out);
+    }
     /// Checks that the model can carry out `action` (the names it refers
     /// to exist), so that a scenario is refused before it runs.
     fn check_action(&self, action: &ModelAction) -> Result<(), ModelError> {
@@ -368,6 +388,14 @@ pub trait ModelObserver {
     fn wants_quantities(&self) -> bool {
         false
     }
+    /// The quantities each sample reads, as indices into the model's
+    /// [`Model::quantities`], when not all of them: only those are then
+    /// evaluated at samples ([`Model::evaluate_wanted_quantities`]; the
+    /// others hold stale values), while events still carry them all.
+    /// `None` (the default): all of them.
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        None
+    }
     /// One point of the trajectory, with the quantities when wanted (else
     /// an empty slice).
     fn sample(&mut self, t: f64, y: &DynState, quantities: &[f64]);
@@ -405,6 +433,9 @@ struct Collect<'a, O, M> {
     /// between phases).
     snapshot: Option<M>,
     buffer: Vec<f64>,
+    /// A flag per quantity: the ones samples read
+    /// ([`ModelObserver::sample_quantities`]); `None` for all.
+    wanted: Option<Vec<bool>>,
 }
 
 impl<O: ModelObserver, M: Model> Collect<'_, O, M> {
@@ -412,6 +443,40 @@ impl<O: ModelObserver, M: Model> Collect<'_, O, M> {
         if let Some(model) = &mut self.snapshot {
             model.evaluate_quantities(t, y, &mut self.buffer);
         }
+    }
+
+    /// The quantities a sample reads, with the derivative at (t, y) when
+    /// the integrator has it.
+    fn sample_quantities(&mut self, t: f64, y: &DynState, derivative: Option<&DynState>) {
+        match (&mut self.snapshot, &self.wanted) {
+            (Some(model), Some(wanted)) => {
+                model.evaluate_wanted_quantities(t, y, derivative, wanted, &mut self.buffer)
+            }
+            (Some(model), None) => model.evaluate_quantities(t, y, &mut self.buffer),
+            (None, _) => {}
+        }
+    }
+
+    /// Whether (t, y) repeats the last sample: a restarted phase begins
+    /// where the last one ended; that repeat is skipped unless the
+    /// transition really changed the state (a dropped stage shows as a
+    /// step), ignoring round-off such as the clamp of a stream's
+    /// transferred mass to its reservoir. Otherwise (t, y) becomes the last
+    /// sample.
+    fn repeats(&mut self, t: f64, y: &DynState) -> bool {
+        if let Some((t_last, y_last)) = &self.last_sample {
+            let same = *t_last == t
+                && y_last
+                    .as_slice()
+                    .iter()
+                    .zip(y.as_slice())
+                    .all(|(a, b)| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300));
+            if same {
+                return true;
+            }
+        }
+        self.last_sample = Some((t, *y));
+        false
     }
 }
 
@@ -423,23 +488,17 @@ impl<O: ModelObserver, M: Model> Observer<DynState> for Collect<'_, O, M> {
         self.inner.grid()
     }
     fn sample(&mut self, t: f64, y: &DynState) {
-        // A restarted phase begins where the last one ended; skip that
-        // repeat unless the transition really changed the state (a dropped
-        // stage shows as a step), ignoring round-off such as the clamp of a
-        // stream's transferred mass to its reservoir.
-        if let Some((t_last, y_last)) = &self.last_sample {
-            let same = *t_last == t
-                && y_last
-                    .as_slice()
-                    .iter()
-                    .zip(y.as_slice())
-                    .all(|(a, b)| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300));
-            if same {
-                return;
-            }
+        if self.repeats(t, y) {
+            return;
         }
-        self.last_sample = Some((t, *y));
-        self.quantities(t, y);
+        self.sample_quantities(t, y, None);
+        self.inner.sample(t, y, &self.buffer);
+    }
+    fn sample_with_derivative(&mut self, t: f64, y: &DynState, derivative: &DynState) {
+        if self.repeats(t, y) {
+            return;
+        }
+        self.sample_quantities(t, y, Some(derivative));
         self.inner.sample(t, y, &self.buffer);
     }
     fn event(&mut self, record: &EventRecord<DynState>) {
@@ -505,7 +564,17 @@ fn drive<M: Model, O: ModelObserver>(
         last_sample: None,
         snapshot: None,
         buffer: vec![0.0; count],
+        wanted: None,
     };
+    if let Some(read) = collect.inner.sample_quantities().filter(|_| wants) {
+        let mut flags = vec![false; count];
+        for &i in read {
+            if let Some(flag) = flags.get_mut(i) {
+                *flag = true;
+            }
+        }
+        collect.wanted = Some(flags);
+    }
     let mut phases = 0;
     let mut hits = Vec::new();
     // Every way out checks the model's invariants at the final state

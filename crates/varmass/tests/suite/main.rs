@@ -59,5 +59,6 @@ mod stiffness_detection;
 mod stream_laws;
 mod trajectories_against_closed_forms;
 mod typed_failures;
+mod wanted_quantities;
 mod weather_profiles;
 mod wind_and_somigliana_forces;

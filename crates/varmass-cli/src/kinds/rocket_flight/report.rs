@@ -221,11 +221,34 @@ pub struct Summarizing<'a> {
     pub inner: &'a mut dyn RunObserver,
     /// The flight's summarizer.
     pub summarizer: FlightSummarizer,
+    /// What the summarizer reads at every sample
+    /// ([`FlightSummarizer::sample_quantities`]).
+    pub read: Vec<usize>,
+}
+
+impl<'a> Summarizing<'a> {
+    /// Forwards to `inner` and feeds `summarizer`.
+    pub fn new(inner: &'a mut dyn RunObserver, summarizer: FlightSummarizer) -> Self {
+        let read = summarizer.sample_quantities();
+        Self {
+            inner,
+            summarizer,
+            read,
+        }
+    }
 }
 
 impl RunObserver for Summarizing<'_> {
     fn wants_samples(&self) -> bool {
         self.inner.wants_samples()
+    }
+    /// The summarizer's, when the run's own observer reads none (a Monte
+    /// Carlo sample); all of them otherwise.
+    fn sample_quantities(&self) -> Option<&[usize]> {
+        match self.inner.sample_quantities() {
+            Some([]) => Some(&self.read),
+            _ => None,
+        }
     }
     fn sample(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
         self.summarizer.sample(t, quantities);

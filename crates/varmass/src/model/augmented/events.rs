@@ -514,6 +514,22 @@ impl<M: Model> Model for Augmented<M> {
         self.model.evaluate_quantities(t, &sub, out);
     }
 
+    /// The model's own, with the model's part of the derivative (the
+    /// integrals' rates come after it).
+    fn evaluate_wanted_quantities(
+        &mut self,
+        t: f64,
+        y: &DynState,
+        derivative: Option<&DynState>,
+        wanted: &[bool],
+        out: &mut [f64],
+    ) {
+        let sub = self.model_state(y);
+        let rate = derivative.map(|d| self.model_state(d));
+        self.model
+            .evaluate_wanted_quantities(t, &sub, rate.as_ref(), wanted, out);
+    }
+
     fn check_action(&self, action: &ModelAction) -> Result<(), crate::model::ModelError> {
         self.model.check_action(action)
     }

@@ -12,8 +12,11 @@ use super::kinematics::BodyKinematics;
 use crate::model::QuantitySpec;
 
 /// The values of a report from the body's kinematics, written into a slice
-/// as long as its names, in their order.
-pub type ReportFunction = Arc<dyn Fn(&BodyKinematics<'_>, &mut [f64]) + Send + Sync>;
+/// as long as its names, in their order. With flags (one per name), only
+/// the flagged values need be written (a reader of some of them, such as a
+/// summary's maxima at every step); the others may be left as they are.
+pub type ReportFunction =
+    Arc<dyn Fn(&BodyKinematics<'_>, &mut [f64], Option<&[bool]>) + Send + Sync>;
 
 /// A set of named quantities of the kinematics.
 #[derive(Clone)]

@@ -154,6 +154,25 @@ impl Model for RigidBodySystem {
         self.quantity_values(t, y.as_slice(), out);
     }
 
+    /// Only the wanted ones, and only what they need (`quantities.rs`):
+    /// with `derivative`, ω′ and the acceleration come from it.
+    fn evaluate_wanted_quantities(
+        &mut self,
+        t: f64,
+        y: &DynState,
+        derivative: Option<&DynState>,
+        wanted: &[bool],
+        out: &mut [f64],
+    ) {
+        self.wanted_quantity_values(
+            t,
+            y.as_slice(),
+            derivative.map(|d| d.as_slice()),
+            Some(wanted),
+            out,
+        );
+    }
+
     /// Streams (start, stop), forces and couples (a factor) and elements
     /// (drop) by name; a mass by amount is refused (drop an element).
     fn check_action(&self, action: &ModelAction) -> Result<(), ModelError> {

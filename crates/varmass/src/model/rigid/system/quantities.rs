@@ -41,7 +41,8 @@
 
 use super::{AxisLoad, RigidBodySystem};
 use crate::integrate::DYN_CAPACITY;
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
+use crate::model::rigid::inertia::MassProperties;
 use crate::model::{QuantitySpec, StreamKind};
 
 /// `name` with `_` for each character that is not ASCII alphanumeric or `_`.
@@ -152,86 +153,137 @@ impl RigidBodySystem {
     /// The values of [`quantity_specs`](Self::quantity_specs) at (t, y)
     /// into `out` (a shorter `out` takes the first ones). No allocation.
     pub(super) fn quantity_values(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.wanted_quantity_values(t, y, None, None, out);
+    }
+
+    /// [`quantity_values`](Self::quantity_values) for the quantities whose
+    /// flags in `wanted` are set (all of them with `None`); the others'
+    /// slots are left as they are, and what only they need is not computed
+    /// (the streams' moment, the inertia about the centre of mass, each
+    /// force, couple and report). `derivative`, when given, is the
+    /// right-hand side at (t, y): ω′ and the acceleration are read from it
+    /// instead of an evaluation of the balance. No allocation.
+    pub(super) fn wanted_quantity_values(
+        &self,
+        t: f64,
+        y: &[f64],
+        derivative: Option<&[f64]>,
+        wanted: Option<&[bool]>,
+        out: &mut [f64],
+    ) {
         let l = self.layout;
-        let mut rates = [0.0; DYN_CAPACITY];
-        let p = self.evaluate(t, y, &mut rates[..l.len], AxisLoad::default());
-        let frame = self.frame(y);
+        let mut slots = Slots { out, at: 0, wanted };
+        // The layout of `quantity_specs`: m, c_G, I (10), the rotation's
+        // group, the energies (2) and the momentum (3), then ax, ay, az.
+        let rotation_len = if self.axis.is_some() { 4 } else { 9 };
+        let acceleration_at = 10 + rotation_len + 5;
+        let needs_rates = slots.wants_at(10, rotation_len)
+            || (l.translation.is_some() && slots.wants_at(acceleration_at, 3));
         let masses = self.masses(y);
-        let kin = self.kinematics(t, &frame, &p, masses);
-        let omega = frame.omega;
-        let mut values = out.iter_mut();
-        let mut put = |value: f64| {
-            if let Some(slot) = values.next() {
-                *slot = value;
+        let mut rates = [0.0; DYN_CAPACITY];
+        // The inertia (not the mass and first moment alone) for I, the
+        // rotation's group and the energies.
+        let needs_inertia = slots.wants_at(4, 6) || slots.wants_at(10, rotation_len + 2);
+        let properties = || {
+            if needs_inertia {
+                self.assembly.properties(masses)
+            } else {
+                let (mass, first_moment) = self.assembly.mass_and_first_moment(masses);
+                MassProperties {
+                    mass_kg: mass,
+                    first_moment_kg_m: first_moment,
+                    inertia_kg_m2: Mat3::zeros(),
+                    mass_rate_kg_s: 0.0,
+                    first_moment_rate_kg_m_s: Vec3::zeros(),
+                    inertia_rate_kg_m2_s: Mat3::zeros(),
+                }
             }
         };
-        let put3 = |v: Vec3, put: &mut dyn FnMut(f64)| {
-            put(v.x);
-            put(v.y);
-            put(v.z);
+        let p = match derivative {
+            Some(d) if needs_rates => {
+                rates[..l.len].copy_from_slice(&d[..l.len]);
+                properties()
+            }
+            _ if needs_rates => self.evaluate(t, y, &mut rates[..l.len], AxisLoad::default()),
+            _ => properties(),
         };
-        put(p.mass_kg);
-        put3(kin.centre_of_mass_m, &mut put);
+        let frame = self.frame(y);
+        let kin = self.kinematics(t, &frame, &p, masses);
+        let omega = frame.omega;
+        slots.put(p.mass_kg);
+        slots.put3(kin.centre_of_mass_m);
         let i = p.inertia_kg_m2;
         for (r, c) in [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
-            put(i[(r, c)]);
+            slots.put(i[(r, c)]);
         }
         // One pass over the streams: M^W (8.56) and the expelled thrust.
         let (mut moment_w, mut expelled) = (Vec3::zeros(), Vec3::zeros());
-        for (k, s) in self.config.streams.iter().enumerate() {
-            let q = self.rate(k, &kin);
-            if q > 0.0 {
-                let w = s.velocity.relative_m_s(&s.point_m, &kin);
-                moment_w += s.point_m.cross(&w) * (s.sign() * q);
-                if s.kind == StreamKind::Expel {
-                    expelled -= w * q;
+        let thrust_at = acceleration_at + if l.translation.is_some() { 3 } else { 0 };
+        if slots.wants_at(10, rotation_len) || slots.wants_at(thrust_at, 1) {
+            for (k, s) in self.config.streams.iter().enumerate() {
+                let q = self.rate(k, &kin);
+                if q > 0.0 {
+                    let w = s.velocity.relative_m_s(&s.point_m, &kin);
+                    moment_w += s.point_m.cross(&w) * (s.sign() * q);
+                    if s.kind == StreamKind::Expel {
+                        expelled -= w * q;
+                    }
                 }
             }
         }
-        let inertia = match l.translation {
+        let about_centre = || match l.translation {
             Some(_) => p.inertia_about_centre_of_mass_kg_m2(),
             None => p.inertia_kg_m2,
         };
-        match self.axis {
-            Some(axis) => {
-                let axial = axis.dot(&(i * axis));
-                put(axial);
-                put(axis.dot(&moment_w));
-                put(axial * y[l.omega]);
-                put(rates[l.omega]);
-            }
-            None => {
-                put3(moment_w, &mut put);
-                put3(frame.rotation * (inertia * omega), &mut put);
-                put3(
-                    Vec3::new(rates[l.omega], rates[l.omega + 1], rates[l.omega + 2]),
-                    &mut put,
-                );
+        if !slots.wants(rotation_len) {
+            slots.skip(rotation_len);
+        } else {
+            match self.axis {
+                Some(axis) => {
+                    let axial = axis.dot(&(i * axis));
+                    slots.put(axial);
+                    slots.put(axis.dot(&moment_w));
+                    slots.put(axial * y[l.omega]);
+                    slots.put(rates[l.omega]);
+                }
+                None => {
+                    slots.put3(moment_w);
+                    slots.put3(frame.rotation * (about_centre() * omega));
+                    slots.put3(Vec3::new(
+                        rates[l.omega],
+                        rates[l.omega + 1],
+                        rates[l.omega + 2],
+                    ));
+                }
             }
         }
-        let v = frame.rotation.transpose() * frame.velocity;
-        let s_vec = p.first_moment_kg_m;
-        put(0.5 * p.mass_kg * v.norm_squared()
-            + v.dot(&omega.cross(&s_vec))
-            + 0.5 * omega.dot(&(i * omega)));
-        put(0.5 * omega.dot(&(inertia * omega)));
-        put3(
-            frame.rotation * (v * p.mass_kg + omega.cross(&s_vec)),
-            &mut put,
-        );
-        if let Some(j) = l.translation {
-            put3(
-                Vec3::new(rates[j + 3], rates[j + 4], rates[j + 5]),
-                &mut put,
+        if !slots.wants(5) {
+            slots.skip(5);
+        } else {
+            let v = frame.rotation.transpose() * frame.velocity;
+            let s_vec = p.first_moment_kg_m;
+            slots.put(
+                0.5 * p.mass_kg * v.norm_squared()
+                    + v.dot(&omega.cross(&s_vec))
+                    + 0.5 * omega.dot(&(i * omega)),
             );
+            slots.put(0.5 * omega.dot(&(about_centre() * omega)));
+            slots.put3(frame.rotation * (v * p.mass_kg + omega.cross(&s_vec)));
+        }
+        if let Some(j) = l.translation {
+            slots.put3(Vec3::new(rates[j + 3], rates[j + 4], rates[j + 5]));
         }
         if self.has_expelled() {
-            put(expelled.norm());
+            slots.put(expelled.norm());
         }
         for (k, s) in self.config.streams.iter().enumerate() {
+            if !slots.wants(2) {
+                slots.skip(2);
+                continue;
+            }
             let q = self.rate(k, &kin);
-            put(q);
-            put(if q > 0.0 {
+            slots.put(q);
+            slots.put(if q > 0.0 {
                 q * s.velocity.relative_m_s(&s.point_m, &kin).norm()
             } else {
                 0.0
@@ -240,33 +292,105 @@ impl RigidBodySystem {
         let (force_factor, moment_factor) = self.factor.split_at(self.config.forces.len());
         let centre = kin.centre_of_mass();
         for (f, factor) in self.config.forces.iter().zip(force_factor) {
-            put(if *factor == 0.0 {
+            if !slots.wants(1) {
+                slots.skip(1);
+                continue;
+            }
+            slots.put(if *factor == 0.0 {
                 0.0
             } else {
                 f.force_n(&centre).norm() * factor
             });
         }
         for (m, factor) in self.config.moments.iter().zip(moment_factor) {
-            put(if *factor == 0.0 {
+            if !slots.wants(1) {
+                slots.skip(1);
+                continue;
+            }
+            slots.put(if *factor == 0.0 {
                 0.0
             } else {
                 m.body_n_m(&kin).norm() * factor
             });
         }
-        let mut rest = values.into_slice();
         for report in &self.config.reports {
-            let n = report.specs.len().min(rest.len());
-            let (now, later) = rest.split_at_mut(n);
-            if n == report.specs.len() {
-                (report.function)(&kin, now);
-            } else {
-                // A shorter `out`: the report writes into scratch space.
-                let mut scratch = [0.0; DYN_CAPACITY];
-                let k = report.specs.len().min(DYN_CAPACITY);
-                (report.function)(&kin, &mut scratch[..k]);
-                now.copy_from_slice(&scratch[..n]);
+            let len = report.specs.len();
+            if !slots.wants(len) {
+                slots.skip(len);
+                continue;
             }
-            rest = later;
+            let flags = slots.flags(len);
+            match slots.rest(len) {
+                Some(now) => (report.function)(&kin, now, flags),
+                None => {
+                    // A shorter `out`: the report writes into scratch space.
+                    let mut scratch = [0.0; DYN_CAPACITY];
+                    let k = len.min(DYN_CAPACITY);
+                    (report.function)(&kin, &mut scratch[..k], flags);
+                    slots.copy_partial(&scratch[..k]);
+                }
+            }
+            slots.skip(len);
         }
+    }
+}
+
+/// The slots of the quantities, written in their order; `wanted` flags the
+/// ones a reader wants (`None`: all).
+struct Slots<'a> {
+    out: &'a mut [f64],
+    at: usize,
+    wanted: Option<&'a [bool]>,
+}
+
+impl<'a> Slots<'a> {
+    /// Whether one of the `len` slots from `at` is wanted (and in `out`).
+    fn wants_at(&self, at: usize, len: usize) -> bool {
+        let end = (at + len).min(self.out.len());
+        at < end
+            && self
+                .wanted
+                .is_none_or(|w| w.get(at..end).is_none_or(|f| f.contains(&true)))
+    }
+
+    /// Whether one of the next `len` slots is wanted.
+    fn wants(&self, len: usize) -> bool {
+        self.wants_at(self.at, len)
+    }
+
+    /// The flags of the next `len` slots (`None`: all wanted).
+    fn flags(&self, len: usize) -> Option<&'a [bool]> {
+        self.wanted
+            .and_then(|w| w.get(self.at..(self.at + len).min(w.len())))
+    }
+
+    /// The next `len` slots, when `out` holds them all.
+    fn rest(&mut self, len: usize) -> Option<&mut [f64]> {
+        self.out.get_mut(self.at..self.at + len)
+    }
+
+    /// The first of `values` into the slots left in `out`.
+    fn copy_partial(&mut self, values: &[f64]) {
+        let from = self.at.min(self.out.len());
+        let tail = &mut self.out[from..];
+        let n = tail.len().min(values.len());
+        tail[..n].copy_from_slice(&values[..n]);
+    }
+
+    fn put(&mut self, value: f64) {
+        if let Some(slot) = self.out.get_mut(self.at) {
+            *slot = value;
+        }
+        self.at += 1;
+    }
+
+    fn put3(&mut self, v: Vec3) {
+        self.put(v.x);
+        self.put(v.y);
+        self.put(v.z);
+    }
+
+    fn skip(&mut self, len: usize) {
+        self.at += len;
     }
 }
