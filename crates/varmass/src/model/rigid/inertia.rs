@@ -305,10 +305,30 @@ impl Assembly {
     /// The inertia about B and its rate at element masses `masses_kg`
     /// changing at `rates_kg_s`, each element's law evaluated once:
     /// Σ I_own(m) + m (|c|² 1 − c cᵀ) and Σ (dI_own/dm + |c|² 1 − c cᵀ) ṁ.
+    /// An element that does not change (ṁ = 0) at the mass of its entry in
+    /// `known` ([`known_inertia`](Self::known_inertia), bit for bit) takes
+    /// that entry's term instead of its law: the same numbers.
     #[inline]
-    pub(crate) fn inertia_and_rate(&self, masses_kg: &[f64], rates_kg_s: &[f64]) -> (Mat3, Mat3) {
+    pub(crate) fn inertia_and_rate(
+        &self,
+        masses_kg: &[f64],
+        rates_kg_s: &[f64],
+        known: &[KnownInertia],
+    ) -> (Mat3, Mat3) {
         let (mut inertia, mut rate) = (self.dry_inertia_kg_m2, Mat3::zeros());
-        for ((el, &m), &dm) in self.elements.iter().zip(masses_kg).zip(rates_kg_s) {
+        for (i, ((el, &m), &dm)) in self
+            .elements
+            .iter()
+            .zip(masses_kg)
+            .zip(rates_kg_s)
+            .enumerate()
+        {
+            if dm == 0.0 {
+                if let Some(entry) = known.get(i).filter(|k| k.mass_kg.to_bits() == m.to_bits()) {
+                    inertia += entry.term_kg_m2;
+                    continue;
+                }
+            }
             let per_kg = match el.per_kg_m2 {
                 Some(per_kg) => {
                     inertia += (per_kg + el.shift_m2) * m;
@@ -326,6 +346,36 @@ impl Assembly {
         }
         (inertia, rate)
     }
+
+    /// Each element's term of the inertia about B at the masses
+    /// `masses_kg`, I_own(m) + m (|c|² 1 − c cᵀ) as
+    /// [`inertia_and_rate`](Self::inertia_and_rate) computes it, for an
+    /// element whose mass a phase of the integration does not change (no
+    /// stream draws from it): its law is then not evaluated at every
+    /// right-hand side (a rocket's emptied propellant in the coast).
+    pub(crate) fn known_inertia(&self, masses_kg: &[f64], known: &mut Vec<KnownInertia>) {
+        known.clear();
+        known.extend(self.elements.iter().zip(masses_kg).map(|(el, &m)| {
+            let term_kg_m2 = match el.per_kg_m2 {
+                Some(per_kg) => (per_kg + el.shift_m2) * m,
+                None => el.law.evaluate(m).0 + el.shift_m2 * m,
+            };
+            KnownInertia {
+                mass_kg: m,
+                term_kg_m2,
+            }
+        }));
+    }
+}
+
+/// An element's term of the inertia about B at one mass
+/// ([`Assembly::known_inertia`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct KnownInertia {
+    /// The element's mass, kg.
+    pub(crate) mass_kg: f64,
+    /// I_own(m) + m (|c|² 1 − c cᵀ), kg m².
+    pub(crate) term_kg_m2: Mat3,
 }
 
 /// Why an inertia tensor is not physical, or `None` when it is: symmetric
@@ -349,4 +399,65 @@ pub(crate) fn inertia_defect(i: &Mat3) -> Option<&'static str> {
         return Some("a body's: each principal moment at most the sum of the other two");
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A custom law (its own inertia cubic in the mass) and a linear one.
+    fn assembly() -> Assembly {
+        let cubic: InertiaFunction = Arc::new(|m: f64| {
+            let own = Mat3::from_diagonal(&Vec3::new(0.3, 0.3, 0.1)) * (m * m * m);
+            (
+                own,
+                Mat3::from_diagonal(&Vec3::new(0.9, 0.9, 0.3)) * (m * m),
+            )
+        });
+        let elements = [
+            MassElement::new(
+                "grains",
+                Vec3::new(0.01, -0.02, 0.4),
+                2.5,
+                InertiaLaw::Custom(cubic),
+            ),
+            MassElement::new(
+                "payload",
+                Vec3::new(0.0, 0.0, 1.1),
+                1.0,
+                InertiaLaw::SolidCylinder {
+                    radius_m: 0.05,
+                    length_m: 0.3,
+                    axis: Vec3::new(0.0, 0.0, 1.0),
+                },
+            ),
+        ];
+        Assembly::new(
+            &DryPart::principal(5.0, Vec3::new(2.0, 2.0, 0.05)),
+            &elements,
+        )
+    }
+
+    #[test]
+    fn known_terms_give_the_laws_inertia_bit_for_bit_and_only_at_their_masses() {
+        let assembly = assembly();
+        let masses = [1.37, 1.0];
+        let mut known = Vec::new();
+        assembly.known_inertia(&masses, &mut known);
+        let (evaluated, _) = assembly.inertia_and_rate(&masses, &[0.0, 0.0], &[]);
+        let (from_known, rate) = assembly.inertia_and_rate(&masses, &[0.0, 0.0], &known);
+        assert_eq!(from_known, evaluated);
+        assert_eq!(rate, Mat3::zeros());
+        // A flowing element, or one at another mass, takes its law.
+        for (moved, rates) in [([1.2, 1.0], [0.0, 0.0]), ([1.37, 1.0], [-0.5, 0.0])] {
+            let (evaluated, evaluated_rate) = assembly.inertia_and_rate(&moved, &rates, &[]);
+            let (with_known, with_known_rate) = assembly.inertia_and_rate(&moved, &rates, &known);
+            assert_eq!(with_known, evaluated);
+            assert_eq!(with_known_rate, evaluated_rate);
+        }
+        // The first element's term differs from the one at 1.2 kg: a stale
+        // entry taken would have shown.
+        let (other, _) = assembly.inertia_and_rate(&[1.2, 1.0], &[0.0, 0.0], &[]);
+        assert_ne!(other, evaluated);
+    }
 }

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use nalgebra::Unit;
 
 use super::body::{BodyCondition, RigidBody, Support};
-use super::inertia::{Assembly, MassProperties};
+use super::inertia::{Assembly, KnownInertia, MassProperties};
 use super::kinematics::BodyKinematics;
 use super::stream::BodyRate;
 
@@ -123,6 +123,10 @@ pub struct RigidBodySystem {
     on_rail: bool,
     /// Whether an action stopped the rotation and holds the attitude (V.29).
     attitude_held: bool,
+    /// Each element's inertia term at the masses the current phase started
+    /// with ([`Model::prepare`](crate::model::Model::prepare)), taken by
+    /// the right-hand side for the elements that keep that mass.
+    known_inertia: Vec<KnownInertia>,
 }
 
 impl RigidBodySystem {
@@ -223,6 +227,7 @@ impl RigidBodySystem {
         let mut system = Self {
             on_rail: config.rail.is_some(),
             attitude_held: false,
+            known_inertia: Vec::new(),
             assembly: Assembly::new(&config.dry, &config.elements),
             axis: config.axis(),
             active: vec![false; config.streams.len()],

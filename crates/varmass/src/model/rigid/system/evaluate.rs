@@ -80,7 +80,8 @@ impl RigidBodySystem {
         let translation_only = l.translation.is_some()
             && ((self.config.rail.is_some() && self.on_rail) || self.attitude_held);
         let (inertia, inertia_rate) = if full || !translation_only {
-            self.assembly.inertia_and_rate(masses, rates)
+            self.assembly
+                .inertia_and_rate(masses, rates, &self.known_inertia)
         } else {
             (Mat3::zeros(), Mat3::zeros())
         };

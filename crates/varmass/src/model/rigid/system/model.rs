@@ -115,6 +115,7 @@ impl Model for RigidBodySystem {
     /// element or feeding a full one; no element is dropped, and every force
     /// and couple has its factor 1 (0 for those named in `forces_off`).
     fn start(&mut self) -> (f64, DynState) {
+        self.known_inertia.clear();
         self.fired.clear();
         self.fired.resize(self.events.len(), false);
         self.on_rail = self.config.rail.is_some();
@@ -141,6 +142,14 @@ impl Model for RigidBodySystem {
             };
         }
         self.initial()
+    }
+
+    /// Each element's inertia term at the phase's starting masses, which
+    /// the right-hand side takes for the elements that keep them (no stream
+    /// draws from them in the phase: an emptied propellant, a payload).
+    fn prepare(&mut self, _t: f64, y: &DynState) {
+        let masses = &y.as_slice()[self.layout.masses..self.layout.len];
+        self.assembly.known_inertia(masses, &mut self.known_inertia);
     }
 
     /// The body's quantities: the total mass, centre of mass, inertia,
