@@ -200,10 +200,12 @@ pub fn with_parachutes(flight: RocketFlight) -> RocketFlight {
 }
 
 /// The bench's tolerance (rtol = atol): from it on, every tighter tolerance
-/// gives the apogee within 3 mm of the 1e-12 run's (1e-6 and 1e-5 land
-/// within 1 cm too, but not robustly: the table in BENCHMARKS.md, "6-DOF
-/// flight (Calisto)").
-pub const BENCH_TOLERANCE: f64 = 1e-7;
+/// gives the apogee within 1 cm of the 1e-12 run's (on a grid of ratio 1.1
+/// down to 1e-8 the worst is 5.6 mm; above 5e-7 the scatter reaches
+/// 9.5 mm at 6.2e-7 and 1.4 cm at 1.5e-6, so 1e-6 is not robust: the table
+/// in BENCHMARKS.md, "6-DOF flight (Calisto)", and
+/// `bench/results/tolerance_sweep/`).
+pub const BENCH_TOLERANCE: f64 = 3e-7;
 
 /// The flight's end time, s (it lands near 300 s).
 pub const T_END_S: f64 = 600.0;

@@ -206,11 +206,16 @@ fn calisto_apogee_at_the_bench_tolerance_within_a_centimetre_of_the_1e12_runs() 
             apogee - reference
         );
     }
-    let (apogee, _, _) = apogee_at(BENCH_TOLERANCE);
-    // 1 cm of 3306 m: a relative 3e-6.
-    let relative = (apogee - reference).abs() / reference;
-    assert!(
-        relative < 0.01 / 3305.0,
-        "apogee {apogee} m, 1e-12: {reference} m"
-    );
+    // The bench's tolerance and every tighter one on a grid of ratio 1.1
+    // down to 1e-8: the apogee within 1 cm of 3306 m (a relative 3e-6).
+    let mut tolerance = BENCH_TOLERANCE;
+    while tolerance >= 1e-8 {
+        let (apogee, _, _) = apogee_at(tolerance);
+        let relative = (apogee - reference).abs() / reference;
+        assert!(
+            relative < 0.01 / 3305.0,
+            "at {tolerance:e}: apogee {apogee} m, 1e-12: {reference} m"
+        );
+        tolerance /= 1.1;
+    }
 }
