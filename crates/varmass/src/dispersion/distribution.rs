@@ -246,7 +246,7 @@ impl Distribution {
         })
     }
 
-    /// One of `values`, value i with probability weights[i] / Σ weights
+    /// One of `values`, value i with probability `weights[i]` / Σ weights
     /// (equal probabilities when `weights` is `None`).
     pub fn choice(values: Vec<f64>, weights: Option<Vec<f64>>) -> Result<Self, DistributionError> {
         if values.is_empty() {

@@ -17,19 +17,20 @@
 //! them as quantities.
 
 use super::chain::Heap;
-use super::error::ModelError;
 use super::kinematics::Kinematics;
-use super::particle::{Condition, Dimension, Particle, Trigger};
+use super::particle::{Condition, Particle, Trigger};
 use super::planet::Planet;
-use super::simulation::{EventAction, Model, ModelEvent};
+use super::simulation::EventAction;
 use super::stream::{MassStream, RateLaw, StreamKind};
-use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
+use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State};
 use crate::math::Vec3;
 
 mod actions;
+mod build;
 mod heap;
 mod impulse;
 mod invariants;
+mod model;
 mod planet;
 pub use heap::HEAP_QUANTITIES;
 pub use planet::PLANET_QUANTITIES;
@@ -60,7 +61,7 @@ struct EventEntry {
 /// A particle of variable mass ready to integrate (build it with
 /// [`Particle::build`]), by [`simulate`](super::simulate), or by
 /// [`Solver::solve`](crate::integrate::Solver::solve) between its events
-/// after [`Model::prepare`] at the starting (t, y): the end of an
+/// after [`Model::prepare`](super::Model::prepare) at the starting (t, y): the end of an
 /// exponential burn is a time event predicted from that state.
 #[derive(Debug, Clone)]
 pub struct ParticleSystem {
@@ -145,140 +146,6 @@ impl ParticleSystem {
         }
         y[self.mass] = c.mass_kg;
         (c.start_time_s, y)
-    }
-
-    pub(crate) fn new(config: Particle) -> Result<Self, ModelError> {
-        let d = config.dimension.count();
-        let n = config.streams.len();
-        let mass = 2 * d;
-        let transferred = mass + 1;
-        let impulse = config.track_impulse.then_some(transferred + n);
-        let len = transferred + n + if config.track_impulse { d } else { 0 };
-        if len > DYN_CAPACITY {
-            return Err(ModelError::TooLarge {
-                needed: len,
-                capacity: DYN_CAPACITY,
-            });
-        }
-        let mut triggered = vec![Vec::new(); n];
-        let mut starts = Vec::new();
-        for (j, sep) in config.separations.iter().enumerate() {
-            if let Trigger::StreamEmpty(name) = &sep.trigger {
-                triggered[config.stream_index(name).expect("validated")].push(j);
-            }
-            starts.push(
-                sep.start_streams
-                    .iter()
-                    .map(|name| config.stream_index(name).expect("validated"))
-                    .collect(),
-            );
-        }
-        let stop = |name: &str, default: EventAction| {
-            if config.stop_on.iter().any(|s| s == name) {
-                EventAction::Stop
-            } else {
-                default
-            }
-        };
-        let expelled = config
-            .streams
-            .iter()
-            .filter(|s| s.kind == StreamKind::Expel)
-            .count();
-        let mut events = Vec::new();
-        for (k, s) in config.streams.iter().enumerate() {
-            if s.rate.end_time_s().is_none() && s.reservoir_kg.is_none() {
-                continue;
-            }
-            let name = match (&s.empty_event_name, triggered[k].first()) {
-                (Some(name), _) => name.clone(),
-                (None, Some(&j)) => config.separations[j].name.clone(),
-                (None, None) if expelled == 1 && s.kind == StreamKind::Expel => {
-                    "burnout".to_string()
-                }
-                (None, None) => format!("{} empty", s.name),
-            };
-            let action = stop(&name, EventAction::Transition);
-            events.push(EventEntry {
-                name,
-                role: Role::StreamEmpty(k),
-                action,
-            });
-        }
-        for (j, sep) in config.separations.iter().enumerate() {
-            if let Trigger::Time(_) = sep.trigger {
-                events.push(EventEntry {
-                    name: sep.name.clone(),
-                    role: Role::SeparationAtTime(j),
-                    action: stop(&sep.name, EventAction::Transition),
-                });
-            }
-        }
-        for (w, watch) in config.watches.iter().enumerate() {
-            let default = if watch.stop {
-                EventAction::Stop
-            } else {
-                EventAction::Record
-            };
-            let round = config.planet.is_some()
-                && matches!(
-                    watch.condition,
-                    Condition::Apogee | Condition::Impact { .. }
-                );
-            events.push(EventEntry {
-                name: watch.name.clone(),
-                role: if round {
-                    Role::RoundWatch(w)
-                } else {
-                    Role::Watch(w)
-                },
-                action: stop(&watch.name, default),
-            });
-        }
-        for name in &config.stop_on {
-            if !events.iter().any(|e| &e.name == name) {
-                return Err(ModelError::UnknownReference {
-                    parameter: "stop_on".into(),
-                    name: name.clone(),
-                });
-            }
-        }
-        let fired = vec![false; events.len()];
-        let specs = vec![EventSpec::time(f64::INFINITY, false); events.len()];
-        let force_labels = config.force_labels();
-        let planet = config.planet;
-        let start_fixed_m = planet.map_or(Vec3::zeros(), |p| {
-            p.to_planet_fixed(config.start_time_s, &config.position_m)
-        });
-        let mut system = Self {
-            force_factor: vec![1.0; force_labels.len()],
-            forces_scaled: false,
-            force_labels,
-            planet,
-            start_fixed_m,
-            heap: None,
-            built_streams: None,
-            law_outlasts_reservoir: vec![false; n],
-            action_dropped_kg: 0.0,
-            impulse_failure: None,
-            lifted_chain_density_kg_m: None,
-            fired,
-            predicted_end_s: vec![None; n],
-            specs,
-            d,
-            mass,
-            transferred,
-            impulse,
-            len,
-            active: vec![false; n],
-            started_at_s: vec![f64::INFINITY; n],
-            events,
-            triggered,
-            starts,
-            config,
-        };
-        system.start();
-        Ok(system)
     }
 
     /// The configuration it was built from.
@@ -687,174 +554,5 @@ impl OdeSystem for ParticleSystem {
                 }
             }
         }
-    }
-}
-
-impl Model for ParticleSystem {
-    fn event(&self, index: usize) -> ModelEvent<'_> {
-        let e = &self.events[index];
-        ModelEvent {
-            name: &e.name,
-            action: e.action,
-        }
-    }
-
-    fn fired(&mut self, index: usize, t: f64, y: &mut DynState) {
-        self.fired[index] = true;
-        if self.events[index].action == EventAction::Record {
-            return;
-        }
-        match self.events[index].role {
-            Role::StreamEmpty(k) => {
-                // A burn within round-off of its start: its mass moves now,
-                // in closed form (V.83).
-                self.impulsive_burn(k, t, y);
-                self.active[k] = false;
-                let mut leftover = 0.0;
-                if let Some(r) = self.config.streams[k].reservoir_kg {
-                    let moved = y[self.transferred + k];
-                    if self.predicted_end_s[k].is_some() {
-                        // The closed-form time of the end: the reservoir is
-                        // empty there, and what the integrated transferred
-                        // mass leaves in it (or takes beyond it) is the
-                        // integration's error. Move it, keeping m +
-                        // transferred, which the Runge–Kutta step conserves
-                        // to round-off, so that m is the mass without the
-                        // reservoir.
-                        y[self.mass] += moved - r;
-                        y[self.transferred + k] = r;
-                    } else {
-                        // The located event may sit a hair past the exact zero.
-                        y[self.transferred + k] = moved.min(r);
-                        leftover = r - y[self.transferred + k];
-                    }
-                }
-                if !self.triggered[k].is_empty() && self.config.streams[k].kind == StreamKind::Expel
-                {
-                    // The stream's unused reservoir leaves with the
-                    // separated part (a stage's unburnt propellant).
-                    y[self.mass] -= leftover;
-                }
-                for i in 0..self.triggered[k].len() {
-                    let j = self.triggered[k][i];
-                    self.separate(j, t, y);
-                }
-            }
-            Role::SeparationAtTime(j) => self.separate(j, t, y),
-            Role::Watch(_) | Role::RoundWatch(_) => {}
-        }
-        self.refresh(t, y);
-    }
-
-    /// Predicts the end of an exponential burn from (t, y) (see
-    /// `ParticleSystem::refresh`).
-    fn prepare(&mut self, t: f64, y: &DynState) {
-        self.refresh(t, y);
-    }
-
-    /// The mass, dry-mass and reservoir invariants
-    /// (`particle_system/invariants.rs`).
-    fn check(&self, _t: f64, y: &DynState) -> Result<(), super::InvariantViolation> {
-        self.check_invariants(y)
-    }
-
-    fn pending(&self, t: f64, y: &DynState) -> Option<usize> {
-        let s = y.as_slice();
-        let at = |time: f64| crate::model::simulation::reached(time, t);
-        self.events.iter().enumerate().find_map(|(i, e)| {
-            let holds = match e.role {
-                Role::StreamEmpty(k) => {
-                    let stream = &self.config.streams[k];
-                    self.active[k]
-                        && (self.end_time_s(k).is_some_and(at)
-                            || stream
-                                .reservoir_kg
-                                .is_some_and(|r| r - s[self.transferred + k] <= 1e-12 * r.max(1.0)))
-                }
-                Role::SeparationAtTime(j) => match self.config.separations[j].trigger {
-                    Trigger::Time(time) => !self.fired[i] && at(time),
-                    Trigger::StreamEmpty(_) => false,
-                },
-                Role::Watch(w) => match self.config.watches[w].condition {
-                    Condition::Time { time_s } => {
-                        !self.fired[i] && at(time_s) && time_s >= self.config.start_time_s
-                    }
-                    _ => false,
-                },
-                Role::RoundWatch(_) => false,
-            };
-            holds.then_some(i)
-        })
-    }
-
-    fn start(&mut self) -> (f64, DynState) {
-        if let Some(built) = self.built_streams.take() {
-            self.config.streams = built;
-        }
-        self.law_outlasts_reservoir.fill(false);
-        self.action_dropped_kg = 0.0;
-        self.impulse_failure = None;
-        self.fired.fill(false);
-        for (label, factor) in self.force_labels.iter().zip(&mut self.force_factor) {
-            *factor = if self.config.forces_off.contains(label) {
-                0.0
-            } else {
-                1.0
-            };
-        }
-        self.forces_scaled = self.force_factor.iter().any(|f| *f != 1.0);
-        let t0 = self.config.start_time_s;
-        for (k, s) in self.config.streams.iter().enumerate() {
-            self.active[k] = s.starts_active;
-            self.started_at_s[k] = if s.starts_active { t0 } else { f64::INFINITY };
-        }
-        let (t, y) = self.initial();
-        self.refresh(t, &y);
-        (t, y)
-    }
-
-    fn quantities(&self) -> Vec<super::QuantitySpec> {
-        self.quantity_specs()
-    }
-
-    fn evaluate_quantities(&mut self, t: f64, y: &DynState, out: &mut [f64]) {
-        self.quantity_values(t, y, out);
-    }
-
-    fn check_action(&self, action: &super::ModelAction) -> Result<(), ModelError> {
-        self.check(action)
-    }
-
-    fn act(
-        &mut self,
-        action: &super::ModelAction,
-        t: f64,
-        y: &mut DynState,
-    ) -> Result<(), ModelError> {
-        self.carry_out(action, t, y)
-    }
-
-    fn state_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = match self.config.dimension {
-            Dimension::One => vec!["x".into(), "v".into(), "m".into()],
-            Dimension::Three => ["x", "y", "z", "vx", "vy", "vz", "m"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
-        };
-        for s in &self.config.streams {
-            names.push(format!("transferred_{}", s.name));
-        }
-        if self.impulse.is_some() {
-            match self.config.dimension {
-                Dimension::One => names.push("impulse".into()),
-                Dimension::Three => {
-                    for axis in ["x", "y", "z"] {
-                        names.push(format!("impulse_{axis}"));
-                    }
-                }
-            }
-        }
-        names
     }
 }
