@@ -94,8 +94,11 @@ pub const RAIL_EXIT: &str = "rail_exit";
 /// [`RigidBody::build`]).
 #[derive(Debug, Clone)]
 pub struct RigidBodySystem {
-    config: RigidBody,
-    assembly: Assembly,
+    /// The configuration, the mass distribution and the events: fixed once
+    /// built, so shared by every copy of the system (the phase driver's
+    /// snapshot copies it at each phase).
+    config: Arc<RigidBody>,
+    assembly: Arc<Assembly>,
     layout: Layout,
     axis: Option<Vec3>,
     /// Element of each stream.
@@ -116,7 +119,7 @@ pub struct RigidBodySystem {
     /// The factor of each force, then of each couple, then of each load (1 unless an action
     /// scaled it).
     factor: Vec<f64>,
-    events: Vec<EventEntry>,
+    events: Arc<[EventEntry]>,
     /// Whether each event has been reported in this run (time watches fire once).
     fired: Vec<bool>,
     /// Whether the body is still held by its launch rail (V.28).
@@ -228,7 +231,7 @@ impl RigidBodySystem {
             on_rail: config.rail.is_some(),
             attitude_held: false,
             known_inertia: Vec::new(),
-            assembly: Assembly::new(&config.dry, &config.elements),
+            assembly: Arc::new(Assembly::new(&config.dry, &config.elements)),
             axis: config.axis(),
             active: vec![false; config.streams.len()],
             started_at_s: vec![config.start_time_s; config.streams.len()],
@@ -240,8 +243,8 @@ impl RigidBodySystem {
             fired: Vec::new(),
             stream_element,
             layout,
-            events,
-            config,
+            events: events.into(),
+            config: Arc::new(config),
         };
         system.start();
         Ok(system)
