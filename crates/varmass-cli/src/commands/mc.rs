@@ -197,7 +197,8 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
     };
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
     let document = reader::parse(&source)?;
-    let nominal = run_document(&source, &document, args.tolerances).map_err(|reason| {
+    let mut nominal = Vec::new();
+    run_document(&source, &document, args.tolerances, &mut nominal).map_err(|reason| {
         anyhow::anyhow!("the nominal run (the file as written) failed: {reason}")
     })?;
     let mut events = scenario.simulation.event_names();

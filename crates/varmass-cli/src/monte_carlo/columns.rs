@@ -44,75 +44,92 @@ impl Cell {
 /// One output of a run: its name, unit and value.
 pub type Output = (String, String, Cell);
 
-/// `a`, `separator` and `b` as one string (what `format!` makes of them,
-/// without its formatting machinery: a sample has ~370 names to make).
-fn joined(a: &str, separator: char, b: &str) -> String {
-    let mut name = String::with_capacity(a.len() + separator.len_utf8() + b.len());
-    name.push_str(a);
-    name.push(separator);
-    name.push_str(b);
-    name
+/// Where a run's outputs go, one at a time, in the order of the module's
+/// list: the nominal run's into a `Vec<Output>` (the columns are made from
+/// it), a sample's straight into the table's cells ([`Placing`]), so that
+/// a sample makes no string for the ~370 names it has.
+pub trait OutputSink {
+    /// One output: its name (in a buffer the walk reuses), its unit (asked
+    /// for only by a sink that keeps it) and its cell.
+    fn output<'u>(&mut self, name: &str, unit: impl FnOnce() -> &'u str, cell: Cell);
+}
+
+impl OutputSink for Vec<Output> {
+    fn output<'u>(&mut self, name: &str, unit: impl FnOnce() -> &'u str, cell: Cell) {
+        self.push((name.to_string(), unit().to_string(), cell));
+    }
 }
 
 /// A run's outputs, in the order of the module's list.
 pub fn outputs(summary: &Summary) -> Vec<Output> {
-    let unit = |name: &str| {
+    let mut out = Vec::new();
+    write_outputs(summary, &mut out);
+    out
+}
+
+/// Hands a run's outputs to `sink`, in the order of the module's list.
+pub fn write_outputs(summary: &Summary, sink: &mut impl OutputSink) {
+    let unit_of = |name: &str| {
         summary
             .units
             .get(name)
             .and_then(Value::as_str)
             .unwrap_or("")
-            .to_string()
     };
     let names: Vec<&str> = summary.events.iter().map(|e| e.name.as_str()).collect();
-    let mut out: Vec<Output> = vec![
-        ("events".into(), String::new(), Cell::Text(names.join(";"))),
-        (
-            "final.stop".into(),
-            String::new(),
-            Cell::Text(summary.end.stop.clone()),
-        ),
-    ];
-    let mut seen: HashMap<&str, usize> = HashMap::new();
-    let values = |prefix: &str, values: &Values, out: &mut Vec<Output>| {
-        for (name, value) in values.iter() {
+    sink.output("events", || "", Cell::Text(names.join(";")));
+    sink.output("final.stop", || "", Cell::Text(summary.end.stop.clone()));
+    // The name being written: a prefix (`apogee`, `max_speed#2`, `final`)
+    // and what follows it, truncated back to the prefix for the next one.
+    let mut name = String::new();
+    let values = |name: &mut String, values: &Values, sink: &mut _| {
+        let prefix = name.len();
+        for (quantity, value) in values.iter() {
             // A non-finite value is an empty cell, as `null` in the JSON.
             let cell = if value.is_finite() {
                 Cell::Number(value)
             } else {
                 Cell::Empty
             };
-            out.push((joined(prefix, '.', name), unit(name), cell));
+            name.push('.');
+            name.push_str(quantity);
+            OutputSink::output(sink, name, || unit_of(quantity), cell);
+            name.truncate(prefix);
         }
     };
+    let mut seen: HashMap<&str, usize> = HashMap::new();
     for event in &summary.events {
         let count = seen.entry(event.name.as_str()).or_insert(0);
         *count += 1;
-        let prefix = match *count {
-            1 => event.name.clone(),
-            n => format!("{}#{n}", event.name),
-        };
-        out.push((joined(&prefix, '.', "t"), "s".into(), Cell::Number(event.t)));
-        values(&prefix, &event.state, &mut out);
+        name.clear();
+        name.push_str(&event.name);
+        if *count > 1 {
+            name.push('#');
+            name.push_str(&count.to_string());
+        }
+        let prefix = name.len();
+        name.push_str(".t");
+        sink.output(&name, || "s", Cell::Number(event.t));
+        name.truncate(prefix);
+        values(&mut name, &event.state, sink);
     }
-    out.push(("final.t".into(), "s".into(), Cell::Number(summary.end.t)));
-    values("final", &summary.end.state, &mut out);
-    values("final", &summary.end.diagnostics, &mut out);
-    for (name, value) in &summary.report {
-        leaves(name, value, &mut out);
+    sink.output("final.t", || "s", Cell::Number(summary.end.t));
+    name.clear();
+    name.push_str("final");
+    values(&mut name, &summary.end.state, sink);
+    values(&mut name, &summary.end.diagnostics, sink);
+    for (key, value) in &summary.report {
+        name.clear();
+        name.push_str(key);
+        leaves(&mut name, value, sink);
     }
-    for (name, count) in [
-        ("rhs_evals", summary.stats.rhs_evals),
-        ("steps_accepted", summary.stats.steps_accepted),
-        ("steps_rejected", summary.stats.steps_rejected),
+    for (key, count) in [
+        ("stats.rhs_evals", summary.stats.rhs_evals),
+        ("stats.steps_accepted", summary.stats.steps_accepted),
+        ("stats.steps_rejected", summary.stats.steps_rejected),
     ] {
-        out.push((
-            format!("stats.{name}"),
-            String::new(),
-            Cell::Number(count as f64),
-        ));
+        sink.output(key, || "", Cell::Number(count as f64));
     }
-    out
 }
 
 /// `outputs` (the nominal run's) with columns for the events it did not
@@ -145,22 +162,31 @@ pub fn with_events(
     outputs
 }
 
-/// The numbers under `value`, by path.
-fn leaves(path: &str, value: &Value, out: &mut Vec<Output>) {
+/// The numbers under `value`, by their path (`path` holds it, and is
+/// left as it was).
+fn leaves(path: &mut String, value: &Value, sink: &mut impl OutputSink) {
+    let length = path.len();
     match value {
         Value::Number(n) => {
             if let Some(v) = n.as_f64() {
-                out.push((path.to_string(), String::new(), Cell::Number(v)));
+                sink.output(path, || "", Cell::Number(v));
             }
         }
         Value::Object(map) => {
             for (key, child) in map {
-                leaves(&joined(path, '.', key), child, out);
+                path.push('.');
+                path.push_str(key);
+                leaves(path, child, sink);
+                path.truncate(length);
             }
         }
         Value::Array(items) => {
             for (i, child) in items.iter().enumerate() {
-                leaves(&format!("{path}[{i}]"), child, out);
+                path.push('[');
+                path.push_str(&i.to_string());
+                path.push(']');
+                leaves(path, child, sink);
+                path.truncate(length);
             }
         }
         _ => {}
@@ -203,30 +229,58 @@ impl Columns {
     }
 
     /// `outputs` laid out in the columns; the names that have no column.
-    ///
-    /// A sample's outputs come in the columns' order but for the columns
-    /// it lacks, so each name is first compared with the column after the
-    /// last one placed, and looked up only when it is not that one (the
-    /// names of the columns are distinct: the same column either way).
     pub fn place(&self, outputs: Vec<Output>) -> (Vec<Cell>, Vec<String>) {
-        let mut cells: Vec<Cell> = std::iter::repeat_with(|| Cell::Empty)
-            .take(self.list.len())
-            .collect();
-        let mut unlisted = Vec::new();
-        let mut next = 0;
+        let mut placing = self.placing();
         for (name, _, cell) in outputs {
-            let column = match self.list.get(next) {
-                Some((column, _)) if *column == name => Some(next),
-                _ => self.index.get(&name).copied(),
-            };
-            match column {
-                Some(i) => {
-                    cells[i] = cell;
-                    next = i + 1;
-                }
-                None => unlisted.push(name),
-            }
+            placing.output(&name, || "", cell);
         }
-        (cells, unlisted)
+        placing.finish()
+    }
+
+    /// A sink that lays outputs out in the columns as they come.
+    pub fn placing(&self) -> Placing<'_> {
+        Placing {
+            columns: self,
+            cells: vec![Cell::Empty; self.list.len()],
+            unlisted: Vec::new(),
+            next: 0,
+        }
+    }
+}
+
+/// Outputs laid out in the table's columns as they come ([`Columns::placing`]).
+///
+/// A sample's outputs come in the columns' order but for the columns it
+/// lacks, so each name is first compared with the column after the last
+/// one placed, and looked up only when it is not that one (the names of
+/// the columns are distinct: the same column either way).
+#[derive(Debug)]
+pub struct Placing<'c> {
+    columns: &'c Columns,
+    cells: Vec<Cell>,
+    unlisted: Vec<String>,
+    next: usize,
+}
+
+impl Placing<'_> {
+    /// The cells, and the names that have no column.
+    pub fn finish(self) -> (Vec<Cell>, Vec<String>) {
+        (self.cells, self.unlisted)
+    }
+}
+
+impl OutputSink for Placing<'_> {
+    fn output<'u>(&mut self, name: &str, _unit: impl FnOnce() -> &'u str, cell: Cell) {
+        let column = match self.columns.list.get(self.next) {
+            Some((column, _)) if column == name => Some(self.next),
+            _ => self.columns.index.get(name).copied(),
+        };
+        match column {
+            Some(i) => {
+                self.cells[i] = cell;
+                self.next = i + 1;
+            }
+            None => self.unlisted.push(name.to_string()),
+        }
     }
 }

@@ -19,7 +19,7 @@ use crate::cli::Tolerances;
 use crate::commands::run_settings;
 use crate::dispersion::Plan;
 use crate::kinds;
-use crate::monte_carlo::columns::{outputs, Cell, Columns, Output};
+use crate::monte_carlo::columns::{write_outputs, Cell, Columns, OutputSink};
 use crate::progress::Progress;
 use crate::record::Recorder;
 use crate::source::Source;
@@ -134,12 +134,13 @@ impl SampleContext<'_> {
     /// Runs sample `index`.
     pub fn run(&self, index: u64) -> SampleRow {
         let (inputs, texts) = self.draw(index);
-        let outcome = self
-            .document_with(&texts)
-            .and_then(|document| run_document(self.source, &document, self.tolerances));
+        let mut placing = self.columns.placing();
+        let outcome = self.document_with(&texts).and_then(|document| {
+            run_document(self.source, &document, self.tolerances, &mut placing)
+        });
         match outcome {
-            Ok(outputs) => {
-                let (outputs, unlisted) = self.columns.place(outputs);
+            Ok(()) => {
+                let (outputs, unlisted) = placing.finish();
                 SampleRow {
                     index,
                     inputs,
@@ -190,12 +191,13 @@ pub type Failure = String;
 
 /// Reads `document` (the parse of `source`, its values possibly replaced)
 /// as the scenario and runs it as `varmass run` does (without output
-/// files); its outputs.
+/// files), handing its outputs to `sink`.
 pub fn run_document(
     source: &Source,
     document: &Spanned<DeTable<'_>>,
     tolerances: Tolerances,
-) -> Result<Vec<Output>, Failure> {
+    sink: &mut impl OutputSink,
+) -> Result<(), Failure> {
     let mut scenario = kinds::load_document(source, document).map_err(|e| {
         let mut reason = format!("bad input: {}", e.path);
         if let Some(p) = e.position {
@@ -223,5 +225,6 @@ pub fn run_document(
                 .to_string()
         })?;
     let summary = recorder.summary(&scenario, &end);
-    Ok(outputs(&summary))
+    write_outputs(&summary, sink);
+    Ok(())
 }
