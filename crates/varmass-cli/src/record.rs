@@ -77,7 +77,7 @@ impl Recorder {
     /// there (and keeps samples for plots).
     pub fn new(scenario: &Scenario, folder: Option<&Path>, progress: Progress) -> Result<Self> {
         let variables = scenario.simulation.variables().to_vec();
-        let quantities = scenario.simulation.quantities();
+        let quantities = scenario.simulation.quantities().to_vec();
         let diagnostic_quantities: Vec<Quantity> = quantities
             .iter()
             .cloned()

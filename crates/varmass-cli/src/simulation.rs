@@ -106,8 +106,8 @@ pub trait Simulation {
     }
     /// The quantities the model publishes (after the state in every
     /// formula's namespace, and in the outputs).
-    fn quantities(&self) -> Vec<Quantity> {
-        Vec::new()
+    fn quantities(&self) -> &[Quantity] {
+        &[]
     }
     /// Checks that the model can carry out `action` (a stream or force of
     /// that name exists), with the reason when not.

@@ -209,7 +209,10 @@ impl<M: Model> Model for Borrowed<'_, M> {
 /// carries the scenario's integrals and events ([`Augmented`]).
 pub struct ModelRunner<M> {
     /// The model, with the scenario's additions.
-    pub model: Augmented<M>,
+    model: Augmented<M>,
+    /// Its quantities, named once (a Monte Carlo sample asks for them a
+    /// few times, each a copy of ~60 names and units).
+    quantities: Vec<Quantity>,
     solver: Option<Solver<DynState>>,
     scope: Option<Scope>,
     fired: Vec<bool>,
@@ -231,7 +234,7 @@ macro_rules! model_kind_methods {
             self.runner.event_names()
         }
 
-        fn quantities(&self) -> Vec<$crate::simulation::Quantity> {
+        fn quantities(&self) -> &[$crate::simulation::Quantity] {
             self.runner.quantities()
         }
 
@@ -287,6 +290,7 @@ impl<M: Model + Clone> ModelRunner<M> {
             Err(_) => unreachable_augment(model),
         };
         Self {
+            quantities: model.quantities(),
             model,
             solver: None,
             scope: None,
@@ -313,12 +317,8 @@ impl<M: Model + Clone> ModelRunner<M> {
     }
 
     /// The model's quantities.
-    pub fn quantities(&self) -> Vec<Quantity> {
-        self.model
-            .quantities()
-            .into_iter()
-            .map(|q| Quantity::new(q.name, q.unit))
-            .collect()
+    pub fn quantities(&self) -> &[Quantity] {
+        &self.quantities
     }
 
     /// [`augment`](Self::augment) for a kind's [`Simulation::augment`](crate::simulation::Simulation::augment):
@@ -409,6 +409,7 @@ impl<M: Model + Clone> ModelRunner<M> {
             })
             .collect();
         self.model = Augmented::new(model, integrals, events)?;
+        self.quantities = self.model.quantities();
         self.solver = None;
         Ok(())
     }

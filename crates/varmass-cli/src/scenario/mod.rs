@@ -304,7 +304,7 @@ pub fn read_document(
     }
     let mut namespace = context.namespace(&states)?;
     let quantities = simulation.quantities();
-    for q in &quantities {
+    for q in quantities {
         // A scenario's own parameter or variable of the same name wins:
         // the quantity keeps its slot but formulas cannot name it.
         if namespace.contains(&q.name) {
@@ -365,6 +365,9 @@ pub fn read_document(
         }
         read
     };
+    // The quantities again: the scenario's additions leave them as they
+    // were (the integrals are state variables).
+    let quantities = simulation.quantities();
     let variable_names: Vec<&str> = simulation
         .variables()
         .iter()
