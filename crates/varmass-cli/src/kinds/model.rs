@@ -283,12 +283,7 @@ impl ScalarFunction for FormulaFunction {
 impl<M: Model + Clone> ModelRunner<M> {
     /// A runner of `model`.
     pub fn new(model: M) -> Self {
-        let model = match Augmented::new(model.clone(), Vec::new(), Vec::new()) {
-            Ok(model) => model,
-            // Cannot fail without additions; keep the model unaugmented
-            // rather than panic.
-            Err(_) => unreachable_augment(model),
-        };
+        let model = augment_with_nothing(model);
         Self {
             quantities: model.quantities(),
             model,
@@ -346,8 +341,18 @@ impl<M: Model + Clone> ModelRunner<M> {
             .map_err(|e| e.to_string())
     }
 
-    /// Adds the scenario's integrals and events to the model.
+    /// Adds the scenario's integrals and events to the model. Nothing to
+    /// add to a model that has nothing added leaves it as it is (a copy of
+    /// it augmented with nothing is the same model; a Monte Carlo sample of
+    /// a flight spared a copy of its rigid body).
     pub fn augment(&mut self, additions: Additions) -> Result<(), ModelError> {
+        if additions.integrals.is_empty()
+            && additions.events.is_empty()
+            && self.model.adds_nothing()
+        {
+            self.solver = None;
+            return Ok(());
+        }
         let model = self.model.model().clone();
         let first_quantity = 1 + model.state_names().len() + additions.integrals.len();
         let function = |formula: &Formula| -> Function {
@@ -473,13 +478,10 @@ impl<M: Model + Clone> ModelRunner<M> {
     }
 }
 
-/// Never reached: [`Augmented::new`] without additions fails only for a
-/// state longer than the capacity, which the model's own build refuses.
-fn unreachable_augment<M: Model + Clone>(model: M) -> Augmented<M> {
-    let names = model.state_names();
-    // A model whose state already fills the capacity still augments with
-    // nothing; report the impossible case loudly in debug builds only.
-    debug_assert!(names.len() <= varmass::integrate::DYN_CAPACITY);
+/// `model` with nothing added. [`Augmented::new`] without additions fails
+/// only for a state longer than the capacity, which the model's own build
+/// refuses: never reached, and a bug if it were.
+fn augment_with_nothing<M: Model>(model: M) -> Augmented<M> {
     match Augmented::new(model, Vec::new(), Vec::new()) {
         Ok(model) => model,
         Err(e) => panic!("a built model could not be run: {e}"),
