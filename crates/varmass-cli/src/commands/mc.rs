@@ -207,14 +207,7 @@ pub fn execute(source: &Source, args: &McArgs, in_process: bool) -> Result<McOut
     let nominal = with_events(nominal, &events, scenario.simulation.variables());
     let columns = Columns::from_nominal(&nominal);
     let (nominal_cells, _) = columns.place(nominal);
-    let context = SampleContext {
-        source: &source,
-        document,
-        plan,
-        seed: args.seed,
-        tolerances: args.tolerances,
-        columns,
-    };
+    let context = SampleContext::new(&source, document, plan, args.seed, args.tolerances, columns);
     let mut table = match &staging {
         Some(s) => {
             let path = s.path().join(SAMPLES_FILE);

@@ -5,7 +5,8 @@
 //! place in the user's file), run as `varmass run` runs it, and its outputs
 //! laid out in the table's columns.
 //!
-//! The file is parsed once for all samples ([`SampleContext::document`]);
+//! The file is parsed once for all samples ([`SampleContext::new`]), and the
+//! place of each dispersed value in it found once;
 //! a drawn value is written as the TOML text of its number (or the
 //! choice's text) and parsed as a TOML value, so a sample reads exactly
 //! what `varmass run` reads of the file with that text written at the key.
@@ -24,30 +25,51 @@ use crate::progress::Progress;
 use crate::record::Recorder;
 use crate::source::Source;
 
-/// Puts `value` in place of the scalar of `table` (at any depth) whose span
-/// is `target`, keeping that span; false when there is none.
-fn replace<'a>(table: &mut DeTable<'a>, target: &Range<usize>, value: &DeValue<'a>) -> bool {
-    table
-        .iter_mut()
-        .any(|(_, item)| replace_in(item, target, value))
+/// Where a value is in a document: the position of its entry in each table
+/// and of its element in each array on the way down to it.
+type Place = Vec<usize>;
+
+/// The place of the scalar of `table` (at any depth) whose span is
+/// `target`; none when there is none.
+fn locate(table: &DeTable<'_>, target: &Range<usize>) -> Option<Place> {
+    table.iter().enumerate().find_map(|(position, (_, item))| {
+        locate_in(item, target).map(|mut place| {
+            place.push(position);
+            place
+        })
+    })
 }
 
-fn replace_in<'a>(
-    item: &mut Spanned<DeValue<'a>>,
-    target: &Range<usize>,
-    value: &DeValue<'a>,
-) -> bool {
-    let span = item.span();
-    match item.get_mut() {
-        DeValue::Table(table) => replace(table, target, value),
-        DeValue::Array(array) => array
-            .iter_mut()
-            .any(|element| replace_in(element, target, value)),
-        scalar if span == *target => {
-            *scalar = value.clone();
-            true
+/// [`locate`] under `item`, the place's positions from the innermost out.
+fn locate_in(item: &Spanned<DeValue<'_>>, target: &Range<usize>) -> Option<Place> {
+    match item.get_ref() {
+        DeValue::Table(table) => locate(table, target),
+        DeValue::Array(array) => array.iter().enumerate().find_map(|(position, element)| {
+            locate_in(element, target).map(|mut place| {
+                place.push(position);
+                place
+            })
+        }),
+        _ if item.span() == *target => Some(Vec::new()),
+        _ => None,
+    }
+}
+
+/// The value of `table` at `place` (its positions from the innermost out).
+fn value_at<'d, 'a>(table: &'d mut DeTable<'a>, place: &[usize]) -> Option<&'d mut DeValue<'a>> {
+    let (&position, inner) = place.split_last()?;
+    let item = table.iter_mut().nth(position)?.1.get_mut();
+    value_in(item, inner)
+}
+
+fn value_in<'d, 'a>(item: &'d mut DeValue<'a>, place: &[usize]) -> Option<&'d mut DeValue<'a>> {
+    match (item, place.split_last()) {
+        (item, None) => Some(item),
+        (DeValue::Table(table), Some(_)) => value_at(table, place),
+        (DeValue::Array(array), Some((&position, inner))) => {
+            value_in(array.get_mut(position)?.get_mut(), inner)
         }
-        _ => false,
+        _ => None,
     }
 }
 
@@ -72,8 +94,11 @@ pub struct SampleContext<'s> {
     /// The scenario file (the reader resolves the files it names from its
     /// path; every message points into it).
     pub source: &'s Source,
-    /// Its parsed document, as written.
-    pub document: Spanned<DeTable<'s>>,
+    /// Its parsed document, as written, less its `[[dispersion]]` (which
+    /// the reader does not read, and a sample's copy need not hold).
+    document: Spanned<DeTable<'s>>,
+    /// Where each entry's value is in `document`, found once.
+    places: Vec<Option<Place>>,
     /// The dispersion.
     pub plan: Plan,
     /// The seed.
@@ -99,7 +124,36 @@ pub struct SampleRow {
     pub unlisted: Vec<String>,
 }
 
-impl SampleContext<'_> {
+impl<'s> SampleContext<'s> {
+    /// The context of the samples of `source`, whose parsed document is
+    /// `document`.
+    pub fn new(
+        source: &'s Source,
+        mut document: Spanned<DeTable<'s>>,
+        plan: Plan,
+        seed: u64,
+        tolerances: Tolerances,
+        columns: Columns,
+    ) -> Self {
+        // A dispersion's key never names a value of `[[dispersion]]`
+        // (`dispersion::keys`).
+        document.get_mut().remove("dispersion");
+        let places = plan
+            .entries
+            .iter()
+            .map(|entry| locate(document.get_ref(), &entry.target))
+            .collect();
+        Self {
+            source,
+            document,
+            places,
+            plan,
+            seed,
+            tolerances,
+            columns,
+        }
+    }
+
     /// The values of sample `index` (one cell per entry) and their text in
     /// the file.
     pub fn draw(&self, index: u64) -> (Vec<Cell>, Vec<String>) {
@@ -162,7 +216,7 @@ impl SampleContext<'_> {
     /// The document with entry i's value written as `texts[i]` (TOML).
     fn document_with<'t>(&'t self, texts: &'t [String]) -> Result<Spanned<DeTable<'t>>, Failure> {
         let mut document: Spanned<DeTable<'t>> = self.document.clone();
-        for (entry, text) in self.plan.entries.iter().zip(texts) {
+        for ((entry, text), place) in self.plan.entries.iter().zip(texts).zip(&self.places) {
             let value = DeValue::parse(text)
                 .map_err(|e| {
                     format!(
@@ -172,12 +226,18 @@ impl SampleContext<'_> {
                     )
                 })?
                 .into_inner();
-            if !replace(document.get_mut(), &entry.target, &value) {
+            match place
+                .as_deref()
+                .and_then(|place| value_at(document.get_mut(), place))
+            {
+                Some(item) => *item = value,
                 // Not reached: the entry's target is a value of the file.
-                return Err(format!(
-                    "internal error: no value of `{}` to replace",
-                    entry.key
-                ));
+                None => {
+                    return Err(format!(
+                        "internal error: no value of `{}` to replace",
+                        entry.key
+                    ))
+                }
             }
         }
         Ok(document)
