@@ -7,7 +7,7 @@
 //! mc`'s samples) keeps only what [`outputs`](crate::monte_carlo::columns::outputs)
 //! reads of the summary: the events' times and states (not their
 //! diagnostics), the final entry, the kind's report as JSON (not its text)
-//! and the counts. The run itself is the same: it samples as `varmass run`
+//! and the counts; the units it gives by name ([`Recorder::unit`]). The run itself is the same: it samples as `varmass run`
 //! does, so the solve takes the same steps.
 
 use std::path::Path;
@@ -45,10 +45,12 @@ const TEXT_QUANTITIES: &[&str] = &[
 /// Records a run.
 pub struct Recorder {
     variables: Vec<Quantity>,
-    /// The model's quantities, after the variables in every row.
-    quantities: Vec<Quantity>,
+    /// How many of `diagnostic_quantities` are the model's quantities
+    /// (after the variables in every row).
+    quantity_count: usize,
     quantity_values: Vec<f64>,
     diagnostics: Diagnostics,
+    /// The model's quantities, then the scenario's diagnostics.
     diagnostic_quantities: Vec<Quantity>,
     scope: Scope,
     /// Variables then diagnostics, for the current sample.
@@ -77,20 +79,21 @@ impl Recorder {
     /// there (and keeps samples for plots).
     pub fn new(scenario: &Scenario, folder: Option<&Path>, progress: Progress) -> Result<Self> {
         let variables = scenario.simulation.variables().to_vec();
-        let quantities = scenario.simulation.quantities().to_vec();
+        let quantities = scenario.simulation.quantities();
         let diagnostic_quantities: Vec<Quantity> = quantities
             .iter()
             .cloned()
             .chain(scenario.diagnostics.list.iter().map(|d| d.quantity.clone()))
             .collect();
-        let columns: Vec<Quantity> = variables
-            .iter()
-            .chain(&diagnostic_quantities)
-            .cloned()
-            .collect();
+        let row_length = variables.len() + diagnostic_quantities.len();
         let path = match (folder, scenario.simulation.path_columns()) {
             (Some(_), Some(names)) if !scenario.output.formats.is_empty() => {
-                let find = |name: &str| columns.iter().position(|q| q.name == name);
+                let find = |name: &str| {
+                    variables
+                        .iter()
+                        .chain(&diagnostic_quantities)
+                        .position(|q| q.name == name)
+                };
                 match (find(names[0]), find(names[1]), find(names[2])) {
                     (Some(e), Some(n), Some(h)) => Some(([e, n, h], Thinned::new(3))),
                     _ => None,
@@ -100,6 +103,11 @@ impl Recorder {
         };
         let (csv, plot) = match folder {
             Some(folder) => {
+                let columns: Vec<Quantity> = variables
+                    .iter()
+                    .chain(&diagnostic_quantities)
+                    .cloned()
+                    .collect();
                 let path = folder.join("trajectory.csv");
                 let csv = CsvWriter::create(&path, &columns)
                     .with_context(|| format!("cannot write {}", path.display()))?;
@@ -125,8 +133,8 @@ impl Recorder {
         };
         Ok(Self {
             quantity_values: vec![0.0; quantities.len()],
-            quantities,
-            row: vec![0.0; columns.len()],
+            quantity_count: quantities.len(),
+            row: vec![0.0; row_length],
             diagnostic_values: vec![0.0; diagnostic_quantities.len()],
             variables,
             diagnostics: scenario.diagnostics.clone(),
@@ -183,7 +191,7 @@ impl Recorder {
     /// each once, after those it uses (whose values it reads from its
     /// slot in the scope).
     fn diagnose(&mut self, t: f64, state: &[f64], quantities: &[f64]) {
-        let q = self.quantities.len();
+        let q = self.quantity_count;
         if quantities.len() == q {
             self.quantity_values.copy_from_slice(quantities);
         } else {
@@ -207,8 +215,8 @@ impl Recorder {
     /// Builds the summary of the run that ended with `end`.
     ///
     /// A recorder [for the table's outputs](Self::for_outputs) hands over
-    /// its events (once) and leaves out the notes, the text and the
-    /// warnings.
+    /// its events (once) and leaves out the units (see [`unit`](Self::unit)),
+    /// the notes, the text and the warnings.
     pub fn summary(&mut self, scenario: &Scenario, end: &RunEnd) -> Summary {
         self.diagnose(end.t, &end.state, &end.quantities);
         let events = if self.lean {
@@ -219,7 +227,11 @@ impl Recorder {
         let mut summary = Summary {
             scenario: scenario.name.clone(),
             kind: scenario.simulation.kind().to_string(),
-            units: summary::units(self.variables.iter().chain(&self.diagnostic_quantities)),
+            units: if self.lean {
+                serde_json::Map::new()
+            } else {
+                summary::units(self.variables.iter().chain(&self.diagnostic_quantities))
+            },
             initial: self.initial.clone(),
             events,
             end: FinalEntry {
@@ -250,8 +262,7 @@ impl Recorder {
             }
             return summary;
         }
-        summary.text_hidden = self
-            .quantities
+        summary.text_hidden = self.diagnostic_quantities[..self.quantity_count]
             .iter()
             .map(|q| q.name.clone())
             .filter(|n| !TEXT_QUANTITIES.contains(&n.as_str()))
@@ -263,6 +274,20 @@ impl Recorder {
             summary.warnings = report.warnings;
         }
         summary
+    }
+
+    /// The unit of `t`, a variable or a diagnostic by name, as the
+    /// summary's `units` give it; empty for another name.
+    pub fn unit(&self, name: &str) -> &str {
+        // The last of a name, as the units object keeps it.
+        self.variables
+            .iter()
+            .chain(&self.diagnostic_quantities)
+            .rev()
+            .find(|q| q.name == name)
+            .map(|q| q.unit.as_str())
+            .or((name == "t").then_some("s"))
+            .unwrap_or("")
     }
 
     /// Finishes the files in `folder`: the CSV, `summary.json`, the plots.

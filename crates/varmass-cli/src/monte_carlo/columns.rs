@@ -60,22 +60,14 @@ impl OutputSink for Vec<Output> {
     }
 }
 
-/// A run's outputs, in the order of the module's list.
-pub fn outputs(summary: &Summary) -> Vec<Output> {
-    let mut out = Vec::new();
-    write_outputs(summary, &mut out);
-    out
-}
-
-/// Hands a run's outputs to `sink`, in the order of the module's list.
-pub fn write_outputs(summary: &Summary, sink: &mut impl OutputSink) {
-    let unit_of = |name: &str| {
-        summary
-            .units
-            .get(name)
-            .and_then(Value::as_str)
-            .unwrap_or("")
-    };
+/// Hands a run's outputs to `sink`, in the order of the module's list, the
+/// unit of a state variable or a quantity by `unit_of` its name (the
+/// recorder's, [`Recorder::unit`](crate::record::Recorder::unit)).
+pub fn write_outputs<'u>(
+    summary: &Summary,
+    unit_of: impl Fn(&str) -> &'u str,
+    sink: &mut impl OutputSink,
+) {
     let names: Vec<&str> = summary.events.iter().map(|e| e.name.as_str()).collect();
     sink.output("events", || "", Cell::Text(names.join(";")));
     sink.output("final.stop", || "", Cell::Text(summary.end.stop.clone()));

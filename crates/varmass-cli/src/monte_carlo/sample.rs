@@ -285,6 +285,6 @@ pub fn run_document(
                 .to_string()
         })?;
     let summary = recorder.summary(&scenario, &end);
-    write_outputs(&summary, sink);
+    write_outputs(&summary, |name| recorder.unit(name), sink);
     Ok(())
 }

@@ -507,6 +507,13 @@ pub fn read_diagnostics(
     taken: &[&str],
 ) -> Result<Diagnostics> {
     let first_slot = namespace.len();
+    let Some(table) = table else {
+        return Ok(Diagnostics {
+            list: Vec::new(),
+            order: Vec::new(),
+            first_slot,
+        });
+    };
     let mut scope = namespace.clone();
     let name_slot = |scope: &mut Namespace, name: &str| {
         // A parameter of the same name wins (as over a model quantity):
@@ -516,36 +523,34 @@ pub fn read_diagnostics(
         }
     };
     let mut pending: Vec<PendingDiagnostic<'_>> = Vec::new();
-    if let Some(table) = &table {
-        for (name, key_span, node) in table.entries() {
-            if let Err(why) = crate::formula::check_name(name) {
-                return Err(table.source.error(key_span, why));
-            }
-            if taken.contains(&name) || namespace.slot(name).is_some() {
-                return Err(table
-                    .source
-                    .error(key_span, format!("the name `{name}` is already used"))
-                    .expected("a diagnostic name different from the variables and parameters"));
-            }
-            let (formula, unit) = match node.value {
-                toml::de::DeValue::Table(_) => {
-                    let t = node.table(DIAGNOSTIC_KEYS)?;
-                    let unit = match t.get("unit") {
-                        Some(u) => u.label()?.to_string(),
-                        None => String::new(),
-                    };
-                    (t.required("formula", "\"<formula>\"")?, unit)
-                }
-                _ => (node, String::new()),
-            };
-            name_slot(&mut scope, name);
-            pending.push(PendingDiagnostic {
-                name,
-                key_span,
-                formula,
-                unit,
-            });
+    for (name, key_span, node) in table.entries() {
+        if let Err(why) = crate::formula::check_name(name) {
+            return Err(table.source.error(key_span, why));
         }
+        if taken.contains(&name) || namespace.slot(name).is_some() {
+            return Err(table
+                .source
+                .error(key_span, format!("the name `{name}` is already used"))
+                .expected("a diagnostic name different from the variables and parameters"));
+        }
+        let (formula, unit) = match node.value {
+            toml::de::DeValue::Table(_) => {
+                let t = node.table(DIAGNOSTIC_KEYS)?;
+                let unit = match t.get("unit") {
+                    Some(u) => u.label()?.to_string(),
+                    None => String::new(),
+                };
+                (t.required("formula", "\"<formula>\"")?, unit)
+            }
+            _ => (node, String::new()),
+        };
+        name_slot(&mut scope, name);
+        pending.push(PendingDiagnostic {
+            name,
+            key_span,
+            formula,
+            unit,
+        });
     }
     let mut list = Vec::with_capacity(pending.len());
     for p in &pending {
