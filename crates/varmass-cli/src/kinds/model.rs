@@ -453,7 +453,7 @@ impl<M: Model + Clone> ModelRunner<M> {
                 &mut self.model,
                 solver,
                 t_end,
-                variables,
+                (variables, self.quantities.len()),
                 settings,
                 observer,
             );
@@ -516,28 +516,25 @@ impl ModelObserver for ModelForward<'_> {
 /// Runs the augmented model from its initial state, with samples (and
 /// quantities) when `observer` wants them, then reports its events. A
 /// model to which the scenario added nothing runs on its own (measured:
-/// about 1200 instructions per solve of scenario A saved).
+/// about 1200 instructions per solve of scenario A saved). `names` are the
+/// state variables and the count of the model's quantities (the same with
+/// the additions as without).
 fn run_augmented<M: Model + Clone>(
     model: &mut Augmented<M>,
     solver: &mut Solver<DynState>,
     t_end: f64,
-    variables: &[Quantity],
+    names: (&[Quantity], usize),
     settings: &RunSettings,
     observer: &mut dyn RunObserver,
 ) -> Result<RunEnd, SolveFailure> {
+    let variables = names.0;
     if model.adds_nothing() {
-        let (outcome, quantities) = run_observed(
-            model.model_mut(),
-            solver,
-            t_end,
-            variables,
-            settings,
-            observer,
-        )?;
+        let (outcome, quantities) =
+            run_observed(model.model_mut(), solver, t_end, names, settings, observer)?;
         report_events(&outcome, observer);
         return Ok(end_of(&outcome, quantities, Vec::new()));
     }
-    let (outcome, quantities) = run_observed(model, solver, t_end, variables, settings, observer)?;
+    let (outcome, quantities) = run_observed(model, solver, t_end, names, settings, observer)?;
     if let Some((t, why)) = model.failure() {
         return Err(SolveFailure {
             message: why.clone(),
@@ -556,12 +553,13 @@ fn run_augmented<M: Model + Clone>(
 /// Runs `model` from its initial state with samples (and quantities) when
 /// `observer` wants them, and gives the outcome (its events not yet
 /// reported) with the quantities at its end (empty when no samples are
-/// wanted).
+/// wanted). `names` are the state variables and the count of the model's
+/// quantities.
 fn run_observed<M: Model + Clone>(
     model: &mut M,
     solver: &mut Solver<DynState>,
     t_end: f64,
-    variables: &[Quantity],
+    (variables, quantity_count): (&[Quantity], usize),
     settings: &RunSettings,
     observer: &mut dyn RunObserver,
 ) -> Result<(RunOutcome, Vec<f64>), SolveFailure> {
@@ -589,7 +587,7 @@ fn run_observed<M: Model + Clone>(
     completed(&outcome, variables)?;
     let mut quantities = Vec::new();
     if wants {
-        quantities.resize(model.quantities().len(), 0.0);
+        quantities.resize(quantity_count, 0.0);
         model.evaluate_quantities(outcome.t, &outcome.y, &mut quantities);
     }
     Ok((outcome, quantities))
