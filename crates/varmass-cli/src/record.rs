@@ -6,8 +6,9 @@
 //! A recorder [for the table's outputs](Recorder::for_outputs) (`varmass
 //! mc`'s samples) keeps only what [`outputs`](crate::monte_carlo::columns::outputs)
 //! reads of the summary: the events' times and states (not their
-//! diagnostics), the final entry, the kind's report as JSON (not its text)
-//! and the counts; the units it gives by name ([`Recorder::unit`]). The run itself is the same: it samples as `varmass run`
+//! diagnostics), the final entry and the counts; the units it gives by
+//! name ([`Recorder::unit`]), and the kind's report's numbers come from the
+//! kind. The run itself is the same: it samples as `varmass run`
 //! does, so the solve takes the same steps.
 
 use std::path::Path;
@@ -216,6 +217,8 @@ impl Recorder {
     ///
     /// A recorder [for the table's outputs](Self::for_outputs) hands over
     /// its events (once) and leaves out the units (see [`unit`](Self::unit)),
+    /// the kind's report (its numbers come from
+    /// [`Simulation::report_numbers`](crate::simulation::Simulation::report_numbers)),
     /// the notes, the text and the warnings.
     pub fn summary(&mut self, scenario: &Scenario, end: &RunEnd) -> Summary {
         self.diagnose(end.t, &end.state, &end.quantities);
@@ -257,9 +260,6 @@ impl Recorder {
             text_hidden: Vec::new(),
         };
         if self.lean {
-            if let Some((name, json)) = scenario.simulation.report_json() {
-                summary.report.insert(name, json);
-            }
             return summary;
         }
         summary.text_hidden = self.diagnostic_quantities[..self.quantity_count]

@@ -163,10 +163,15 @@ pub trait Simulation {
     fn report(&self) -> Option<crate::output::summary::KindReport> {
         None
     }
-    /// The name and JSON of [`report`](Self::report) alone (what the
-    /// Monte Carlo table reads), which a kind may build without the text.
-    fn report_json(&self) -> Option<(String, serde_json::Value)> {
-        self.report().map(|r| (r.name, r.json))
+    /// The numbers of [`report`](Self::report)'s JSON by their paths under
+    /// its name (`flight.apogee.height_m`, `flight.parachutes[0].open.t_s`),
+    /// in its order, to `out`: what the Monte Carlo table reads, which a
+    /// kind may write without building the JSON.
+    fn report_numbers(&self, out: &mut dyn FnMut(&str, f64)) {
+        if let Some(report) = self.report() {
+            let mut path = report.name;
+            json_numbers(&mut path, &report.json, out);
+        }
     }
     /// Runs from the initial state, reporting to `observer`. The model's
     /// systems include `events` after their own events.
@@ -176,6 +181,38 @@ pub trait Simulation {
         events: &UserEvents,
         observer: &mut dyn RunObserver,
     ) -> Result<RunEnd, SolveFailure>;
+}
+
+/// The numbers under `value` by their paths (`path` holds the path of
+/// `value`, and is left as it was).
+fn json_numbers(path: &mut String, value: &serde_json::Value, out: &mut dyn FnMut(&str, f64)) {
+    use serde_json::Value;
+    let length = path.len();
+    match value {
+        Value::Number(n) => {
+            if let Some(v) = n.as_f64() {
+                out(path, v);
+            }
+        }
+        Value::Object(map) => {
+            for (key, child) in map {
+                path.push('.');
+                path.push_str(key);
+                json_numbers(path, child, out);
+                path.truncate(length);
+            }
+        }
+        Value::Array(items) => {
+            for (i, child) in items.iter().enumerate() {
+                path.push('[');
+                path.push_str(&i.to_string());
+                path.push(']');
+                json_numbers(path, child, out);
+                path.truncate(length);
+            }
+        }
+        _ => {}
+    }
 }
 
 /// The values slice formulas read: `t`, the state, derived quantities.

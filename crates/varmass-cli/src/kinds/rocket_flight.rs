@@ -241,11 +241,11 @@ impl Simulation for RocketFlightSimulation {
         self.last.as_ref().map(report::report)
     }
 
-    /// The `flight` object alone, without its text lines.
-    fn report_json(&self) -> Option<(String, serde_json::Value)> {
-        self.last
-            .as_ref()
-            .map(|summary| ("flight".to_string(), report::to_json(summary)))
+    /// The `flight` object's numbers, without the object or its text lines.
+    fn report_numbers(&self, out: &mut dyn FnMut(&str, f64)) {
+        if let Some(summary) = &self.last {
+            report::numbers(summary, "flight", out);
+        }
     }
 
     fn run(

@@ -16,9 +16,8 @@
 
 use std::collections::HashMap;
 
-use serde_json::Value;
-
 use crate::output::summary::{Summary, Values};
+use crate::simulation::Simulation;
 
 /// One cell of the table.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,11 +59,14 @@ impl OutputSink for Vec<Output> {
     }
 }
 
-/// Hands a run's outputs to `sink`, in the order of the module's list, the
-/// unit of a state variable or a quantity by `unit_of` its name (the
-/// recorder's, [`Recorder::unit`](crate::record::Recorder::unit)).
+/// Hands a run's outputs to `sink`, in the order of the module's list: the
+/// `summary` of the run of `simulation` (the kind's report's numbers are
+/// its [`report_numbers`](Simulation::report_numbers)), the unit of a
+/// state variable or a quantity by `unit_of` its name (the recorder's,
+/// [`Recorder::unit`](crate::record::Recorder::unit)).
 pub fn write_outputs<'u>(
     summary: &Summary,
+    simulation: &dyn Simulation,
     unit_of: impl Fn(&str) -> &'u str,
     sink: &mut impl OutputSink,
 ) {
@@ -110,11 +112,7 @@ pub fn write_outputs<'u>(
     name.push_str("final");
     values(&mut name, &summary.end.state, sink);
     values(&mut name, &summary.end.diagnostics, sink);
-    for (key, value) in &summary.report {
-        name.clear();
-        name.push_str(key);
-        leaves(&mut name, value, sink);
-    }
+    simulation.report_numbers(&mut |path, value| sink.output(path, || "", Cell::Number(value)));
     for (key, count) in [
         ("stats.rhs_evals", summary.stats.rhs_evals),
         ("stats.steps_accepted", summary.stats.steps_accepted),
@@ -152,37 +150,6 @@ pub fn with_events(
     }
     outputs.splice(at..at, added);
     outputs
-}
-
-/// The numbers under `value`, by their path (`path` holds it, and is
-/// left as it was).
-fn leaves(path: &mut String, value: &Value, sink: &mut impl OutputSink) {
-    let length = path.len();
-    match value {
-        Value::Number(n) => {
-            if let Some(v) = n.as_f64() {
-                sink.output(path, || "", Cell::Number(v));
-            }
-        }
-        Value::Object(map) => {
-            for (key, child) in map {
-                path.push('.');
-                path.push_str(key);
-                leaves(path, child, sink);
-                path.truncate(length);
-            }
-        }
-        Value::Array(items) => {
-            for (i, child) in items.iter().enumerate() {
-                path.push('[');
-                path.push_str(&i.to_string());
-                path.push(']');
-                leaves(path, child, sink);
-                path.truncate(length);
-            }
-        }
-        _ => {}
-    }
 }
 
 /// The table's output columns.

@@ -285,6 +285,11 @@ pub fn run_document(
                 .to_string()
         })?;
     let summary = recorder.summary(&scenario, &end);
-    write_outputs(&summary, |name| recorder.unit(name), sink);
+    write_outputs(
+        &summary,
+        scenario.simulation.as_ref(),
+        |name| recorder.unit(name),
+        sink,
+    );
     Ok(())
 }
