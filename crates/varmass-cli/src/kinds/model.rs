@@ -209,7 +209,10 @@ impl<M: Model> Model for Borrowed<'_, M> {
 /// carries the scenario's integrals and events ([`Augmented`]).
 pub struct ModelRunner<M> {
     /// The model, with the scenario's additions.
-    pub model: Augmented<M>,
+    model: Augmented<M>,
+    /// Its quantities, named once (a Monte Carlo sample asks for them a
+    /// few times, each a copy of ~60 names and units).
+    quantities: Vec<Quantity>,
     solver: Option<Solver<DynState>>,
     scope: Option<Scope>,
     fired: Vec<bool>,
@@ -231,7 +234,7 @@ macro_rules! model_kind_methods {
             self.runner.event_names()
         }
 
-        fn quantities(&self) -> Vec<$crate::simulation::Quantity> {
+        fn quantities(&self) -> &[$crate::simulation::Quantity] {
             self.runner.quantities()
         }
 
@@ -280,13 +283,9 @@ impl ScalarFunction for FormulaFunction {
 impl<M: Model + Clone> ModelRunner<M> {
     /// A runner of `model`.
     pub fn new(model: M) -> Self {
-        let model = match Augmented::new(model.clone(), Vec::new(), Vec::new()) {
-            Ok(model) => model,
-            // Cannot fail without additions; keep the model unaugmented
-            // rather than panic.
-            Err(_) => unreachable_augment(model),
-        };
+        let model = augment_with_nothing(model);
         Self {
+            quantities: model.quantities(),
             model,
             solver: None,
             scope: None,
@@ -313,12 +312,8 @@ impl<M: Model + Clone> ModelRunner<M> {
     }
 
     /// The model's quantities.
-    pub fn quantities(&self) -> Vec<Quantity> {
-        self.model
-            .quantities()
-            .into_iter()
-            .map(|q| Quantity::new(q.name, q.unit))
-            .collect()
+    pub fn quantities(&self) -> &[Quantity] {
+        &self.quantities
     }
 
     /// [`augment`](Self::augment) for a kind's [`Simulation::augment`](crate::simulation::Simulation::augment):
@@ -346,8 +341,18 @@ impl<M: Model + Clone> ModelRunner<M> {
             .map_err(|e| e.to_string())
     }
 
-    /// Adds the scenario's integrals and events to the model.
+    /// Adds the scenario's integrals and events to the model. Nothing to
+    /// add to a model that has nothing added leaves it as it is (a copy of
+    /// it augmented with nothing is the same model; a Monte Carlo sample of
+    /// a flight spared a copy of its rigid body).
     pub fn augment(&mut self, additions: Additions) -> Result<(), ModelError> {
+        if additions.integrals.is_empty()
+            && additions.events.is_empty()
+            && self.model.adds_nothing()
+        {
+            self.solver = None;
+            return Ok(());
+        }
         let model = self.model.model().clone();
         let first_quantity = 1 + model.state_names().len() + additions.integrals.len();
         let function = |formula: &Formula| -> Function {
@@ -409,6 +414,7 @@ impl<M: Model + Clone> ModelRunner<M> {
             })
             .collect();
         self.model = Augmented::new(model, integrals, events)?;
+        self.quantities = self.model.quantities();
         self.solver = None;
         Ok(())
     }
@@ -447,7 +453,7 @@ impl<M: Model + Clone> ModelRunner<M> {
                 &mut self.model,
                 solver,
                 t_end,
-                variables,
+                (variables, self.quantities.len()),
                 settings,
                 observer,
             );
@@ -472,13 +478,10 @@ impl<M: Model + Clone> ModelRunner<M> {
     }
 }
 
-/// Never reached: [`Augmented::new`] without additions fails only for a
-/// state longer than the capacity, which the model's own build refuses.
-fn unreachable_augment<M: Model + Clone>(model: M) -> Augmented<M> {
-    let names = model.state_names();
-    // A model whose state already fills the capacity still augments with
-    // nothing; report the impossible case loudly in debug builds only.
-    debug_assert!(names.len() <= varmass::integrate::DYN_CAPACITY);
+/// `model` with nothing added. [`Augmented::new`] without additions fails
+/// only for a state longer than the capacity, which the model's own build
+/// refuses: never reached, and a bug if it were.
+fn augment_with_nothing<M: Model>(model: M) -> Augmented<M> {
     match Augmented::new(model, Vec::new(), Vec::new()) {
         Ok(model) => model,
         Err(e) => panic!("a built model could not be run: {e}"),
@@ -513,28 +516,25 @@ impl ModelObserver for ModelForward<'_> {
 /// Runs the augmented model from its initial state, with samples (and
 /// quantities) when `observer` wants them, then reports its events. A
 /// model to which the scenario added nothing runs on its own (measured:
-/// about 1200 instructions per solve of scenario A saved).
+/// about 1200 instructions per solve of scenario A saved). `names` are the
+/// state variables and the count of the model's quantities (the same with
+/// the additions as without).
 fn run_augmented<M: Model + Clone>(
     model: &mut Augmented<M>,
     solver: &mut Solver<DynState>,
     t_end: f64,
-    variables: &[Quantity],
+    names: (&[Quantity], usize),
     settings: &RunSettings,
     observer: &mut dyn RunObserver,
 ) -> Result<RunEnd, SolveFailure> {
+    let variables = names.0;
     if model.adds_nothing() {
-        let (outcome, quantities) = run_observed(
-            model.model_mut(),
-            solver,
-            t_end,
-            variables,
-            settings,
-            observer,
-        )?;
+        let (outcome, quantities) =
+            run_observed(model.model_mut(), solver, t_end, names, settings, observer)?;
         report_events(&outcome, observer);
         return Ok(end_of(&outcome, quantities, Vec::new()));
     }
-    let (outcome, quantities) = run_observed(model, solver, t_end, variables, settings, observer)?;
+    let (outcome, quantities) = run_observed(model, solver, t_end, names, settings, observer)?;
     if let Some((t, why)) = model.failure() {
         return Err(SolveFailure {
             message: why.clone(),
@@ -553,12 +553,13 @@ fn run_augmented<M: Model + Clone>(
 /// Runs `model` from its initial state with samples (and quantities) when
 /// `observer` wants them, and gives the outcome (its events not yet
 /// reported) with the quantities at its end (empty when no samples are
-/// wanted).
+/// wanted). `names` are the state variables and the count of the model's
+/// quantities.
 fn run_observed<M: Model + Clone>(
     model: &mut M,
     solver: &mut Solver<DynState>,
     t_end: f64,
-    variables: &[Quantity],
+    (variables, quantity_count): (&[Quantity], usize),
     settings: &RunSettings,
     observer: &mut dyn RunObserver,
 ) -> Result<(RunOutcome, Vec<f64>), SolveFailure> {
@@ -586,7 +587,7 @@ fn run_observed<M: Model + Clone>(
     completed(&outcome, variables)?;
     let mut quantities = Vec::new();
     if wants {
-        quantities.resize(model.quantities().len(), 0.0);
+        quantities.resize(quantity_count, 0.0);
         model.evaluate_quantities(outcome.t, &outcome.y, &mut quantities);
     }
     Ok((outcome, quantities))
