@@ -301,12 +301,17 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// `path.key` (what `format!` makes of them, without its formatting
+    /// machinery: a Monte Carlo sample's read looks up ~200 keys).
     fn child_path(&self, key: &str) -> String {
         if self.path.is_empty() {
-            key.to_string()
-        } else {
-            format!("{}.{key}", self.path)
+            return key.to_string();
         }
+        let mut path = String::with_capacity(self.path.len() + 1 + key.len());
+        path.push_str(&self.path);
+        path.push('.');
+        path.push_str(key);
+        path
     }
 
     fn refuse_unknown(&self, allowed: &[&str]) -> Result<()> {
