@@ -130,6 +130,52 @@ pub struct RigidBodySystem {
     /// with ([`Model::prepare`](crate::model::Model::prepare)), taken by
     /// the right-hand side for the elements that keep that mass.
     known_inertia: Vec<KnownInertia>,
+    /// The mass properties of a phase in which nothing flows, fixed through
+    /// it ([`Model::prepare`](crate::model::Model::prepare)).
+    still: Option<StillMass>,
+}
+
+/// A body's mass properties while no stream runs: the same at every
+/// right-hand side of the phase, with the Cholesky factor of the inertia
+/// about the centre of mass that the rotation's balance solves with.
+#[derive(Debug, Clone)]
+pub(crate) struct StillMass {
+    /// The element masses they hold for, kg.
+    masses_kg: Vec<f64>,
+    /// Mass, first moment and inertia about B (zero rates).
+    properties: MassProperties,
+    /// The factor of the inertia about the centre of mass (`None` when it
+    /// is not positive definite: the balance gives NaN, as it would).
+    inertia_factor: Option<nalgebra::Cholesky<f64, nalgebra::U3>>,
+}
+
+impl StillMass {
+    /// The properties for element masses `masses_kg`, when these are the
+    /// masses they were computed at (bit for bit) and no stream runs.
+    #[inline]
+    pub(crate) fn at(&self, masses_kg: &[f64], flowing: bool) -> Option<&Self> {
+        let same = self.masses_kg.len() == masses_kg.len()
+            && self
+                .masses_kg
+                .iter()
+                .zip(masses_kg)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        (same && !flowing).then_some(self)
+    }
+
+    /// Mass, first moment and inertia about B.
+    pub(crate) fn properties(&self) -> &MassProperties {
+        &self.properties
+    }
+
+    /// ω′ from the balance's right side `b` (I_G ω′ = b).
+    #[inline]
+    pub(crate) fn solve(&self, b: Vec3) -> Vec3 {
+        self.inertia_factor
+            .as_ref()
+            .map(|c| c.solve(&b))
+            .unwrap_or_else(|| Vec3::repeat(f64::NAN))
+    }
 }
 
 impl RigidBodySystem {
@@ -231,6 +277,7 @@ impl RigidBodySystem {
             on_rail: config.rail.is_some(),
             attitude_held: false,
             known_inertia: Vec::new(),
+            still: None,
             assembly: Arc::new(Assembly::new(&config.dry, &config.elements)),
             axis: config.axis(),
             active: vec![false; config.streams.len()],

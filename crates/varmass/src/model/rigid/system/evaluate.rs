@@ -43,7 +43,13 @@ impl RigidBodySystem {
         let l = self.layout;
         let frame = self.frame(y);
         let masses = self.masses(y);
-        let (mass, s_vec) = self.assembly.mass_and_first_moment(masses);
+        // A phase in which nothing flows keeps its mass properties (`still`).
+        let flowing = self.active.contains(&true);
+        let still = self.still.as_ref().and_then(|s| s.at(masses, flowing));
+        let (mass, s_vec) = match still {
+            Some(s) => (s.properties().mass_kg, s.properties().first_moment_kg_m),
+            None => self.assembly.mass_and_first_moment(masses),
+        };
         let kin = self.kinematics_of(t, &frame, mass, s_vec, masses);
         let omega = frame.omega;
         let rotation = frame.rotation;
@@ -80,8 +86,12 @@ impl RigidBodySystem {
         let translation_only = l.translation.is_some()
             && ((self.config.rail.is_some() && self.on_rail) || self.attitude_held);
         let (inertia, inertia_rate) = if full || !translation_only {
-            self.assembly
-                .inertia_and_rate(masses, rates, &self.known_inertia)
+            match still {
+                Some(s) => (s.properties().inertia_kg_m2, Mat3::zeros()),
+                None => self
+                    .assembly
+                    .inertia_and_rate(masses, rates, &self.known_inertia),
+            }
         } else {
             (Mat3::zeros(), Mat3::zeros())
         };
@@ -153,8 +163,11 @@ impl RigidBodySystem {
                     // Attitude held (V.29): ω = 0, B moves as a particle.
                     _ if self.attitude_held => (Vec3::zeros(), rotation * (f / mass)),
                     _ => {
-                        let inertia_g = p.inertia_about_centre_of_mass_kg_m2();
-                        let omega_dot = solve(inertia_g, angular() - s_vec.cross(&f) / mass);
+                        let b = angular() - s_vec.cross(&f) / mass;
+                        let omega_dot = match still {
+                            Some(s) => s.solve(b),
+                            None => solve(p.inertia_about_centre_of_mass_kg_m2(), b),
+                        };
                         let v_dot = (f - omega_dot.cross(&s_vec)) / mass;
                         (omega_dot, rotation * (v_dot + omega.cross(&v)))
                     }
@@ -188,5 +201,61 @@ impl RigidBodySystem {
             out[i] = y[l.omega];
         }
         p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::integrate::{DynState, OdeSystem, State};
+    use crate::math::Vec3;
+    use crate::model::rigid::{DryPart, InertiaLaw, MassElement, RigidBody, Support};
+    use crate::model::Model;
+
+    /// A tumbling free body with an off-axis element that nothing drains.
+    fn body() -> super::RigidBodySystem {
+        RigidBody::new(
+            Support::Free {
+                position_m: Vec3::new(1.0, 2.0, 3.0),
+                velocity_m_s: Vec3::new(10.0, -4.0, 30.0),
+            },
+            DryPart::principal(10.0, Vec3::new(2.0, 2.2, 0.4)),
+        )
+        .element(MassElement::new(
+            "payload",
+            Vec3::new(0.05, -0.02, 0.7),
+            1.5,
+            InertiaLaw::SolidCylinder {
+                radius_m: 0.05,
+                length_m: 0.3,
+                axis: Vec3::new(0.0, 0.0, 1.0),
+            },
+        ))
+        .angular_velocity(Vec3::new(0.3, -1.2, 20.0))
+        .build()
+        .unwrap()
+    }
+
+    #[test]
+    fn a_phase_without_flow_keeps_the_balances_numbers_bit_for_bit() {
+        let mut system = body();
+        let (t, y) = system.start();
+        let mut plain = y;
+        system.rhs(t, &y, &mut plain);
+        system.prepare(t, &y);
+        assert!(system.still.is_some());
+        let mut still = y;
+        system.rhs(t, &y, &mut still);
+        assert_eq!(still.as_slice(), plain.as_slice());
+        // At other masses (a state the phase cannot reach) it is not taken.
+        let mut moved: DynState = y;
+        let last = moved.as_slice().len() - 1;
+        moved.as_mut_slice()[last] = 1.0;
+        let mut with_still = y;
+        system.rhs(t, &moved, &mut with_still);
+        system.still = None;
+        let mut without = y;
+        system.rhs(t, &moved, &mut without);
+        assert_eq!(with_still.as_slice(), without.as_slice());
+        assert_ne!(with_still.as_slice(), still.as_slice());
     }
 }

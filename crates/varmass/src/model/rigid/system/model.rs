@@ -4,7 +4,7 @@
 //! hold at an instant (`pending`), the names of its state components, and
 //! the quantities and actions of `quantities.rs` and `actions.rs`.
 
-use super::{l_mass, BodyCondition, RigidBodySystem, Role};
+use super::{l_mass, BodyCondition, RigidBodySystem, Role, StillMass};
 use crate::integrate::{DynState, State};
 use crate::model::simulation::at_least;
 use crate::model::{
@@ -116,6 +116,7 @@ impl Model for RigidBodySystem {
     /// and couple has its factor 1 (0 for those named in `forces_off`).
     fn start(&mut self) -> (f64, DynState) {
         self.known_inertia.clear();
+        self.still = None;
         self.fired.clear();
         self.fired.resize(self.events.len(), false);
         self.on_rail = self.config.rail.is_some();
@@ -147,9 +148,19 @@ impl Model for RigidBodySystem {
     /// Each element's inertia term at the phase's starting masses, which
     /// the right-hand side takes for the elements that keep them (no stream
     /// draws from them in the phase: an emptied propellant, a payload).
+    /// And when no stream runs, the phase's mass properties and the factor
+    /// of its inertia about the centre of mass (the coast of a rocket).
     fn prepare(&mut self, _t: f64, y: &DynState) {
         let masses = &y.as_slice()[self.layout.masses..self.layout.len];
         self.assembly.known_inertia(masses, &mut self.known_inertia);
+        self.still = (!self.active.contains(&true)).then(|| {
+            let properties = self.assembly.properties(masses);
+            StillMass {
+                masses_kg: masses.to_vec(),
+                inertia_factor: properties.inertia_about_centre_of_mass_kg_m2().cholesky(),
+                properties,
+            }
+        });
     }
 
     /// The body's quantities: the total mass, centre of mass, inertia,
