@@ -1,7 +1,8 @@
 //! Criterion bench (issue 10): one whole Calisto flight in 6-DOF, rail →
 //! landing with the drogue and the main parachute, at rtol = atol =
-//! `BENCH_TOLERANCE` (from which on every tolerance gives the apogee to
-//! 3 mm of the 1e-12 run's; BENCHMARKS.md, "6-DOF flight (Calisto)"), by
+//! `BENCH_TOLERANCE` (from which on every tolerance gives the apogee within
+//! 1 cm of the 1e-12 run's, 5.6 mm at worst on a grid of ratio 1.1 down to
+//! 1e-8; BENCHMARKS.md, "6-DOF flight (Calisto)"), by
 //! DOP853 switching to RODAS under the canopies once Hairer's test finds
 //! the steps held by stability (`VARMASS_CALISTO_EXPLICIT=1`: DOP853
 //! throughout).
@@ -15,8 +16,10 @@
 //!
 //! Before criterion runs, the process CPU time of a batch of flights is
 //! printed (CPU time per flight, RHS evaluations per flight, and the ratio
-//! to RocketPy 1.13's 1.218 s CPU for one `Flight` on this machine,
-//! bench/results/rocketpy/). Run with
+//! to RocketPy 1.13's 1.218 s CPU for one `Flight`, a fixed reference from
+//! an earlier sitting, bench/results/rocketpy/: the ratio that counts is
+//! the one against RocketPy timed in the same sitting,
+//! `bench/run_rocketpy_sitting.sh`). Run with
 //! `cargo bench -p varmass --bench calisto_flight -- calisto`.
 
 #[path = "common/calisto.rs"]
