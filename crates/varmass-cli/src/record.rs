@@ -4,7 +4,7 @@
 //! At the end it writes the folder's files and builds the [`Summary`].
 //!
 //! A recorder [for the table's outputs](Recorder::for_outputs) (`varmass
-//! mc`'s samples) keeps only what [`outputs`](crate::monte_carlo::columns::outputs)
+//! mc`'s samples) keeps only what [`write_outputs`](crate::monte_carlo::columns::write_outputs)
 //! reads of the summary: the events' times and states (not their
 //! diagnostics), the final entry and the counts; the units it gives by
 //! name ([`Recorder::unit`]), and the kind's report's numbers come from the
@@ -375,8 +375,9 @@ impl RunObserver for Recorder {
         true
     }
 
-    /// None, for a recorder of a Monte Carlo sample (`for_outputs`) that
-    /// keeps no rows: it reads the samples' times alone (the progress).
+    /// No quantity (`Some(&[])`) for a recorder of a Monte Carlo sample
+    /// (`for_outputs`) that keeps no rows: it reads the samples' times
+    /// alone (the progress); all of them (`None`) otherwise.
     fn sample_quantities(&self) -> Option<&[usize]> {
         (self.lean && !self.keeps_rows()).then_some(&[])
     }

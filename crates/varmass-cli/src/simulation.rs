@@ -185,7 +185,11 @@ pub trait Simulation {
 
 /// The numbers under `value` by their paths (`path` holds the path of
 /// `value`, and is left as it was).
-fn json_numbers(path: &mut String, value: &serde_json::Value, out: &mut dyn FnMut(&str, f64)) {
+pub(crate) fn json_numbers(
+    path: &mut String,
+    value: &serde_json::Value,
+    out: &mut dyn FnMut(&str, f64),
+) {
     use serde_json::Value;
     let length = path.len();
     match value {

@@ -109,6 +109,53 @@ impl Source {
     }
 }
 
+/// What was parsed from input files, kept by their path and text (per
+/// thread, in a `thread_local!`): every sample of a Monte Carlo reads the
+/// same motor file and drag curves. A file is parsed again when its path
+/// or its text is not one kept, so the result is always that of the text
+/// read now; a file that does not parse is never kept (its error comes
+/// again); at most `limit` files are kept.
+pub struct KeptParses<T> {
+    files: std::cell::RefCell<Vec<(Source, T)>>,
+    limit: usize,
+}
+
+impl<T: Clone> KeptParses<T> {
+    /// An empty store of at most `limit` files.
+    pub const fn new(limit: usize) -> Self {
+        Self {
+            files: std::cell::RefCell::new(Vec::new()),
+            limit,
+        }
+    }
+
+    /// The parse of `source`: the one kept for its path and text, or
+    /// `parse(&source)`, kept when it succeeds (in place of that path's
+    /// earlier one).
+    pub fn get_or_parse<E>(
+        &self,
+        source: &Source,
+        parse: impl FnOnce(&Source) -> Result<T, E>,
+    ) -> Result<T, E> {
+        let kept = self
+            .files
+            .borrow()
+            .iter()
+            .find(|(kept, _)| kept.path == source.path && kept.text == source.text)
+            .map(|(_, value)| value.clone());
+        if let Some(value) = kept {
+            return Ok(value);
+        }
+        let value = parse(source)?;
+        let mut files = self.files.borrow_mut();
+        files.retain(|(kept, _)| kept.path != source.path);
+        if files.len() < self.limit {
+            files.push((source.clone(), value.clone()));
+        }
+        Ok(value)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -21,7 +21,7 @@ use std::path::Path;
 use varmass::motor::ThrustCurve;
 
 use crate::error::InputError;
-use crate::source::Source;
+use crate::source::{KeptParses, Source};
 
 /// The formats read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -100,36 +100,14 @@ pub fn read(path: &Path) -> Result<MotorFile, InputError> {
         let source = Source::new(path, String::from_utf8_lossy(e.as_bytes()).into_owned());
         source.error(offset..offset, "the file is not valid UTF-8 text".into())
     })?;
-    let read_before = READ.with_borrow(|files| {
-        files
-            .iter()
-            .find(|(kept, kept_text, _)| kept == path && *kept_text == text)
-            .map(|(_, _, motor)| motor.clone())
-    });
-    if let Some(motor) = read_before {
-        return Ok(motor);
-    }
-    let motor = parse(&Source::new(path, text.clone()), format)?;
-    READ.with_borrow_mut(|files| {
-        files.retain(|(kept, _, _)| kept != path);
-        if files.len() < KEPT {
-            files.push((path.to_path_buf(), text, motor.clone()));
-        }
-    });
-    Ok(motor)
+    let source = Source::new(path, text);
+    READ.with(|kept| kept.get_or_parse(&source, |source| parse(source, format)))
 }
 
-/// At most this many motor files are kept per thread.
-const KEPT: usize = 8;
-
 thread_local! {
-    /// The motor files parsed on this thread, by path and text: every
-    /// sample of a Monte Carlo reads the same one. A file is parsed again
-    /// when its path or its text is not one read before, so the motor is
-    /// always that of the text read now (and a file that does not parse is
-    /// never kept: its error comes again).
-    static READ: std::cell::RefCell<Vec<(std::path::PathBuf, String, MotorFile)>> =
-        const { std::cell::RefCell::new(Vec::new()) };
+    /// The motor files parsed on this thread (at most 8), by path and text
+    /// ([`KeptParses`]).
+    static READ: KeptParses<MotorFile> = const { KeptParses::new(8) };
 }
 
 /// Parses `source` as a motor file of `format`.

@@ -4,11 +4,17 @@
 //! alone, in every phase of its flight, bit for bit; its accelerations read
 //! from the integrator's derivative instead of an evaluation of the balance
 //! to round-off; and the flight's summary, fed at every step with the
-//! summarizer's quantities alone, equal to the summary fed with them all.
+//! summarizer's quantities alone, equal to the summary fed with them all;
+//! and on a fixed point and a fixed axis (whose quantities the rigid body
+//! lays out otherwise) each quantity alone equals the full evaluation too.
 
 use varmass::flight::{Flight, FlightSummarizer, FlightSummary};
 use varmass::integrate::{DynState, NoObserver, OdeSystem, Options, Solver, State};
-use varmass::model::{simulate, simulate_observed, Model, ModelObserver};
+use varmass::math::Vec3;
+use varmass::model::rigid::{
+    BodyRate, BodyStream, DryPart, InertiaLaw, JetVelocity, MassElement, Moment, RigidBody, Support,
+};
+use varmass::model::{simulate, simulate_observed, Model, ModelObserver, RateLaw};
 
 use crate::calisto::{calisto_with_parachutes, T_END_S};
 
@@ -26,13 +32,38 @@ fn flown_to(t_s: f64) -> (Flight, f64, DynState) {
 /// Rail, burn, coast, drogue and main.
 const CUTS_S: [f64; 5] = [0.2, 2.0, 12.0, 80.0, 200.0];
 
+/// Each of `model`'s quantities alone at (t, y), and all of them wanted,
+/// equal the full evaluation bit for bit.
+fn each_alone_is_the_full_value<M: Model>(model: &mut M, t: f64, y: &DynState) {
+    let specs = model.quantities();
+    let mut full = vec![0.0; specs.len()];
+    model.evaluate_quantities(t, y, &mut full);
+    let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+    for (i, spec) in specs.iter().enumerate() {
+        let mut wanted = vec![false; specs.len()];
+        wanted[i] = true;
+        let mut alone = vec![f64::NAN; specs.len()];
+        model.evaluate_wanted_quantities(t, y, None, &wanted, &mut alone);
+        assert!(
+            same(alone[i], full[i]),
+            "t = {t} s: `{}` alone {} but {} in full",
+            spec.name,
+            alone[i],
+            full[i]
+        );
+    }
+    let mut all = vec![f64::NAN; specs.len()];
+    model.evaluate_wanted_quantities(t, y, None, &vec![true; specs.len()], &mut all);
+    for ((a, b), spec) in all.iter().zip(&full).zip(&specs) {
+        assert!(same(*a, *b), "`{}`", spec.name);
+    }
+}
+
 #[test]
 fn each_quantity_alone_equals_its_value_in_the_full_evaluation() {
     for cut in CUTS_S {
         let (mut flight, t, y) = flown_to(cut);
         let specs = flight.model.quantities();
-        let mut full = vec![0.0; specs.len()];
-        flight.model.evaluate_quantities(t, &y, &mut full);
         for name in [
             "stability_margin",
             "angle_of_attack",
@@ -42,29 +73,48 @@ fn each_quantity_alone_equals_its_value_in_the_full_evaluation() {
         ] {
             assert!(specs.iter().any(|s| s.name == name), "`{name}`");
         }
-        for (i, spec) in specs.iter().enumerate() {
-            let mut wanted = vec![false; specs.len()];
-            wanted[i] = true;
-            let mut alone = vec![f64::NAN; specs.len()];
-            flight
-                .model
-                .evaluate_wanted_quantities(t, &y, None, &wanted, &mut alone);
-            let same = alone[i] == full[i] || (alone[i].is_nan() && full[i].is_nan());
-            assert!(
-                same,
-                "t = {t} s: `{}` alone {} but {} in full",
-                spec.name, alone[i], full[i]
-            );
+        each_alone_is_the_full_value(&mut flight.model, t, &y);
+    }
+}
+
+#[test]
+fn on_a_fixed_point_and_a_fixed_axis_each_quantity_alone_is_its_full_value() {
+    for support in [Support::FixedPoint, Support::FixedAxis { axis: Vec3::z() }] {
+        let mut body = RigidBody::new(support, DryPart::principal(5.0, Vec3::new(1.0, 1.5, 2.0)))
+            .element(MassElement::new(
+                "tank",
+                Vec3::new(0.2, 0.1, -0.1),
+                2.0,
+                InertiaLaw::SolidCylinder {
+                    radius_m: 0.1,
+                    length_m: 0.4,
+                    axis: Vec3::z(),
+                },
+            ))
+            .stream(BodyStream::expel(
+                "jet",
+                "tank",
+                BodyRate::Law(RateLaw::Constant {
+                    rate_kg_s: 0.3,
+                    duration_s: 5.0,
+                }),
+                JetVelocity::Relative(Vec3::new(-100.0, 20.0, 5.0)),
+                Vec3::new(0.2, 1.0, -0.1),
+            ))
+            .named_moment("motor", Moment::Body(Vec3::new(0.0, 0.0, 0.7)))
+            .angular_velocity(Vec3::new(0.0, 0.0, 1.5))
+            .build()
+            .unwrap();
+        let mut solver = Solver::new(Options::dop853().rtol(1e-9).atol(1e-9)).unwrap();
+        let run = simulate(&mut body, &mut solver, 1.0, &mut NoObserver).unwrap();
+        let specs = body.quantities();
+        for name in ["rate_jet", "thrust", "moment_motor"] {
+            assert!(specs.iter().any(|s| s.name == name), "`{name}`");
         }
-        // All of them wanted: the full evaluation.
-        let mut all = vec![f64::NAN; specs.len()];
-        let every = vec![true; specs.len()];
-        flight
-            .model
-            .evaluate_wanted_quantities(t, &y, None, &every, &mut all);
-        for ((a, b), spec) in all.iter().zip(&full).zip(&specs) {
-            assert!(a == b || (a.is_nan() && b.is_nan()), "`{}`", spec.name);
-        }
+        assert!(specs
+            .iter()
+            .any(|s| s.name.starts_with("angular_acceleration")));
+        each_alone_is_the_full_value(&mut body, run.t, &run.y);
     }
 }
 

@@ -18,7 +18,7 @@ use crate::kinds::laws;
 use crate::number::format_number;
 use crate::scenario::reader::{Node, Result, Table};
 use crate::scenario::Context;
-use crate::source::Source;
+use crate::source::{KeptParses, Source};
 
 /// Keys of `motor = { ... }`.
 pub const MOTOR_KEYS: &[&str] = &[
@@ -296,16 +296,12 @@ pub fn read_drag_curve(node: &Node<'_>) -> Result<DragCurve> {
 /// A file of pairs as read: its source and its points.
 type Pairs = (Source, Vec<(f64, f64)>);
 
-/// At most this many files of pairs are kept per thread.
-const PAIRS_KEPT: usize = 16;
-
 thread_local! {
-    /// The files of pairs read on this thread with their points: every
-    /// sample of a Monte Carlo reads the same drag curves, whose parse was
-    /// about 0.5 M instructions of a Calisto sample's 19 M. A file is
-    /// parsed again when its path or its text is not one read before, so
-    /// the points are always those of the text read now.
-    static PAIRS: std::cell::RefCell<Vec<Pairs>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The files of pairs read on this thread (at most 16) with their
+    /// points, by path and text ([`KeptParses`]): every sample of a Monte
+    /// Carlo reads the same drag curves, whose parse was about 0.5 M
+    /// instructions of a Calisto sample's 19 M.
+    static PAIRS: KeptParses<Vec<(f64, f64)>> = const { KeptParses::new(16) };
 }
 
 /// The (x, y) lines of the two-column CSV file named at `node` (a header
@@ -315,27 +311,14 @@ fn read_pairs(node: &Node<'_>, what: &str, expected: &str, line_form: &str) -> R
     let path = laws::file_path(node, what, expected)?;
     let text = std::fs::read_to_string(&path)
         .map_err(|e| node.error(format!("cannot read the {what} `{}`: {e}", path.display())))?;
-    let read_before = PAIRS.with_borrow(|files| {
-        files
-            .iter()
-            .find(|(source, _)| source.path == path && source.text == text)
-            .cloned()
-    });
-    if let Some(pairs) = read_before {
-        return Ok(pairs);
-    }
-    let (source, points) = parse_pairs(Source::new(&path, text), line_form)?;
-    PAIRS.with_borrow_mut(|files| {
-        files.retain(|(kept, _)| kept.path != source.path);
-        if files.len() < PAIRS_KEPT {
-            files.push((source.clone(), points.clone()));
-        }
-    });
+    let source = Source::new(&path, text);
+    let points =
+        PAIRS.with(|kept| kept.get_or_parse(&source, |source| parse_pairs(source, line_form)))?;
     Ok((source, points))
 }
 
 /// The (x, y) lines of `source` ([`read_pairs`]).
-fn parse_pairs(source: Source, line_form: &str) -> Result<Pairs> {
+fn parse_pairs(source: &Source, line_form: &str) -> Result<Vec<(f64, f64)>> {
     let text = source.text.as_str();
     let mut points = Vec::new();
     let mut offset = 0;
@@ -364,7 +347,7 @@ fn parse_pairs(source: Source, line_form: &str) -> Result<Pairs> {
             }
         }
     }
-    Ok((source, points))
+    Ok(points)
 }
 
 /// A fin set's `airfoil`: `{ file = "lift.csv", unit = "degrees" }`, a

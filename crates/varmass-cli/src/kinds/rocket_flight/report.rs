@@ -320,12 +320,12 @@ pub fn report(summary: &FlightSummary) -> KindReport {
 /// not `bench`), feeds every point and event to a summarizer.
 pub struct Summarizing<'a> {
     /// The run's own observer.
-    pub inner: &'a mut dyn RunObserver,
+    inner: &'a mut dyn RunObserver,
     /// The flight's summarizer.
     pub summarizer: FlightSummarizer,
     /// What the summarizer reads at every sample
     /// ([`FlightSummarizer::sample_quantities`]).
-    pub read: Vec<usize>,
+    read: Vec<usize>,
 }
 
 impl<'a> Summarizing<'a> {
@@ -379,25 +379,6 @@ mod tests {
             static_margin_calibres: f64::NAN,
             stability_margin_calibres: 2.5,
             angle_of_attack_deg: 1.0,
-        }
-    }
-
-    /// The numbers of `value` by their paths, as a walk of the JSON finds
-    /// them.
-    fn leaves(path: &str, value: &Value, out: &mut Vec<(String, f64)>) {
-        match value {
-            Value::Number(n) => out.push((path.to_string(), n.as_f64().unwrap_or(f64::NAN))),
-            Value::Object(map) => {
-                for (key, child) in map {
-                    leaves(&format!("{path}.{key}"), child, out);
-                }
-            }
-            Value::Array(items) => {
-                for (i, child) in items.iter().enumerate() {
-                    leaves(&format!("{path}[{i}]"), child, out);
-                }
-            }
-            _ => {}
         }
     }
 
@@ -461,8 +442,11 @@ mod tests {
             ]
         );
         assert_eq!(keys.last(), Some(&"landing"));
+        // The walk of the JSON that a kind without its own numbers gets.
         let mut walked = Vec::new();
-        leaves("flight", &json, &mut walked);
+        crate::simulation::json_numbers(&mut "flight".to_string(), &json, &mut |path, value| {
+            walked.push((path.to_string(), value));
+        });
         let mut written = Vec::new();
         numbers(&summary, "flight", &mut |path, value| {
             written.push((path.to_string(), value));

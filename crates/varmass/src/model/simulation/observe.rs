@@ -80,9 +80,12 @@ impl<O: ModelObserver, M: Model> Collect<'_, O, M> {
         }
     }
 
-    /// The quantities a sample reads, with the derivative at (t, y) when
-    /// the integrator has it.
-    fn sample_quantities(&mut self, t: f64, y: &DynState, derivative: Option<&DynState>) {
+    /// A sample, unless it repeats the last one, with the quantities it
+    /// reads (from the derivative at (t, y) when the integrator has it).
+    fn deliver(&mut self, t: f64, y: &DynState, derivative: Option<&DynState>) {
+        if self.repeats(t, y) {
+            return;
+        }
         match (&mut self.snapshot, &self.wanted) {
             (Some(model), Some(wanted)) => {
                 model.evaluate_wanted_quantities(t, y, derivative, wanted, &mut self.buffer)
@@ -90,6 +93,7 @@ impl<O: ModelObserver, M: Model> Collect<'_, O, M> {
             (Some(model), None) => model.evaluate_quantities(t, y, &mut self.buffer),
             (None, _) => {}
         }
+        self.inner.sample(t, y, &self.buffer);
     }
 
     /// Whether (t, y) repeats the last sample: a restarted phase begins
@@ -123,18 +127,10 @@ impl<O: ModelObserver, M: Model> Observer<DynState> for Collect<'_, O, M> {
         self.inner.grid()
     }
     fn sample(&mut self, t: f64, y: &DynState) {
-        if self.repeats(t, y) {
-            return;
-        }
-        self.sample_quantities(t, y, None);
-        self.inner.sample(t, y, &self.buffer);
+        self.deliver(t, y, None);
     }
     fn sample_with_derivative(&mut self, t: f64, y: &DynState, derivative: &DynState) {
-        if self.repeats(t, y) {
-            return;
-        }
-        self.sample_quantities(t, y, Some(derivative));
-        self.inner.sample(t, y, &self.buffer);
+        self.deliver(t, y, Some(derivative));
     }
     fn event(&mut self, record: &EventRecord<DynState>) {
         self.quantities(record.t, &record.y);

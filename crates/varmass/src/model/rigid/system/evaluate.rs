@@ -8,6 +8,11 @@
 //! on the rail and with the attitude held ω' = 0, and the translation needs
 //! the mass and the first moment alone. Each element's inertia law is
 //! evaluated once per right-hand side, for its value and its derivative.
+//! An element whose mass the phase does not change takes its inertia term
+//! from the phase's start (`Assembly::known_inertia`), and a phase in which
+//! no stream runs keeps its mass properties and the Cholesky factor of its
+//! inertia about the centre of mass (`StillMass`): the same numbers, bit
+//! for bit, without the laws and the factorisation at every call.
 
 use super::{AxisLoad, RigidBodySystem};
 use crate::math::{Mat3, Quat, Vec3};
