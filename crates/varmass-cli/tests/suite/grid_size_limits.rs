@@ -23,18 +23,18 @@ fn a_grid_of_too_many_values_is_refused_at_its_place() {
     let ran = varmass_in(&dir, &["check", "fine.toml"]);
     assert_eq!(ran.code, 2, "{}", ran.stderr);
     assert!(
-        ran.stderr.contains(&format!("fine.toml:{line}:13: a grid step of 6e-5 s gives 1.000e7 samples of 67 columns, 6.700e8 values")),
+        ran.stderr.contains(&format!("fine.toml:{line}:13: a grid step of 6e-5 s gives 1.000e7 samples of 75 columns, 7.500e8 values")),
         "{}",
         ran.stderr
     );
     assert!(
         ran.stderr
-            .contains("a grid step of at least 0.00201 s here"),
+            .contains("a grid step of at least 0.00225 s here"),
         "{}",
         ran.stderr
     );
     // The step it names is accepted.
-    let text = text.replace("grid_step = 6e-5", "grid_step = 0.00201");
+    let text = text.replace("grid_step = 6e-5", "grid_step = 0.00225");
     fs::write(dir.join("coarser.toml"), &text).unwrap();
     let ran = varmass_in(&dir, &["check", "coarser.toml"]);
     assert_eq!(ran.code, 0, "{}", ran.stderr);

@@ -33,7 +33,8 @@ fn library_calisto() -> RocketFlight {
     ))
 }
 
-/// The state of a summary's event, in the flight's state order.
+/// The state of a summary's event, in the flight's state order (its
+/// attitude in non-rolling axes and the roll, theory (V.84)).
 fn state(summary: &Value, name: &str) -> Vec<f64> {
     let names = [
         "x",
@@ -42,13 +43,14 @@ fn state(summary: &Value, name: &str) -> Vec<f64> {
         "vx",
         "vy",
         "vz",
-        "qw",
-        "qx",
-        "qy",
-        "qz",
-        "omega_x",
-        "omega_y",
-        "omega_z",
+        "qw_n",
+        "qx_n",
+        "qy_n",
+        "qz_n",
+        "omega_n_x",
+        "omega_n_y",
+        "omega_n_z",
+        "roll",
         "m_propellant",
     ];
     let values = &event(summary, name)["state"];

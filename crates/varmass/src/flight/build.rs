@@ -389,6 +389,12 @@ impl RocketFlight {
             direction: self.rail_direction(),
             travel_m: self.rail_travel_m(),
         });
+        // The rocket's axis z, about which it spins: its attitude in
+        // non-rolling axes about it (V.84). Every point the flight's
+        // functions read of the state (the centre of dry mass) is on it.
+        if self.non_rolling {
+            body = body.non_rolling(Vec3::new(0.0, 0.0, 1.0));
+        }
         if self.earth_rotation {
             // −2 m Ω_E × v, Ω_E = Ω (0, cos φ, sin φ) in east-north-up (V.63).
             let latitude = self.environment.latitude_deg().to_radians();

@@ -222,6 +222,10 @@ pub struct RocketFlight {
     /// Whether the Coriolis force of the Earth's rotation acts (RocketPy
     /// includes it).
     pub earth_rotation: bool,
+    /// Whether the attitude is integrated in non-rolling axes about the
+    /// rocket's axis (theory (V.84), the default: the same flight, and the
+    /// roll no longer sets the steps), or in body axes.
+    pub non_rolling: bool,
 }
 
 impl RocketFlight {
@@ -240,6 +244,7 @@ impl RocketFlight {
             parachutes: Vec::new(),
             aerodynamics_on: true,
             earth_rotation: true,
+            non_rolling: true,
         }
     }
 
@@ -252,6 +257,13 @@ impl RocketFlight {
     /// Switches the aerodynamic load off (or on).
     pub fn aerodynamics(mut self, on: bool) -> Self {
         self.aerodynamics_on = on;
+        self
+    }
+
+    /// Integrates the attitude in non-rolling axes (true, the default) or in
+    /// body axes (false) (theory (V.84)).
+    pub fn non_rolling(mut self, on: bool) -> Self {
+        self.non_rolling = on;
         self
     }
 

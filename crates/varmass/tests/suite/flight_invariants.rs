@@ -22,9 +22,10 @@ use varmass::aero::{Aerodynamics, Air, BodyMotion, Propulsion, Surface};
 use varmass::environment::{Environment, EnvironmentSpec, GravityModel, HorizontalWind, Wind};
 use varmass::flight::{LaunchRail, RocketFlight};
 use varmass::integrate::{Crossing, DynState, Options, OutputMode, Solver, State};
-use varmass::math::{Mat3, Quat, UnitQuat, Vec3};
+use varmass::math::{Mat3, UnitQuat, Vec3};
 use varmass::model::rigid::{
-    BodyCondition, BodyKinematics, BodyLoad, BodyWatch, MassModel, RigidBody, Support,
+    BodyCondition, BodyKinematics, BodyLoad, BodyWatch, MassModel, RigidBody, RigidBodySystem,
+    Support,
 };
 use varmass::model::{simulate, simulate_observed, Model, ModelObserver, RunOutcome};
 use varmass::motor::Motor;
@@ -75,11 +76,14 @@ fn quantity<M: Model>(model: &M, name: &str) -> usize {
         .unwrap_or_else(|| panic!("no quantity {name}"))
 }
 
-/// The attitude matrix (body to inertial) of a free-flight state.
-fn rotation(y: &[f64]) -> Mat3 {
-    let q = UnitQuat::new_normalize(Quat::new(y[6], y[7], y[8], y[9]));
-    *q.to_rotation_matrix().matrix()
+/// The attitude matrix (body to inertial) of a state of `system`: of body
+/// axes, or of a flight's non-rolling axes turned by its roll (theory (V.84)).
+fn rotation(system: &RigidBodySystem, y: &[f64]) -> Mat3 {
+    *system.attitude(y).to_rotation_matrix().matrix()
 }
+
+/// Where a flight's state holds the propellant's mass (after the roll).
+const PROPELLANT_AT: usize = 14;
 
 fn vec3(y: &[f64], at: usize) -> Vec3 {
     Vec3::new(y[at], y[at + 1], y[at + 2])
@@ -251,7 +255,7 @@ fn weathercock(alpha0: f64, half_periods: usize) -> (f64, f64, ShortPeriod) {
         .map(|e| {
             let y = e.y.as_slice();
             // ω = 0 here, so B's velocity is the centre of mass's.
-            let v = rotation(y).transpose() * vec3(y, 3);
+            let v = rotation(&system, y).transpose() * vec3(y, 3);
             (e.t, v.x.atan2(v.z))
         })
         .collect();
@@ -469,6 +473,7 @@ fn vacuum_flight_balances_mass_momentum_and_energy() {
         .collect();
     let mut sampler = Sampler::new(grid);
     let run = simulate_observed(&mut built.model, &mut solver(1e-12), 32.0, &mut sampler).unwrap();
+    let body = built.model.model().clone();
     let rail_exit = event_time(&run, "rail_exit");
     assert!(centres
         .iter()
@@ -496,7 +501,7 @@ fn vacuum_flight_balances_mass_momentum_and_energy() {
         // at the centre of mass nor the thrust on the axis has a moment
         // (and the jet damping is ∝ ω).
         assert_eq!(vec3(y, 10), Vec3::zeros(), "t = {t}");
-        let axis = rotation(y) * Vec3::z();
+        let axis = rotation(&body, y) * Vec3::z();
         let (m, thrust, rate) = (q[m_at], q[thrust_at], q[rate_at]);
         let v = vec3(y, 3);
         // Momentum (8.6): dP/dt = F + Σ s q u, u = v + ω × p − c ẑ the
@@ -534,7 +539,7 @@ fn vacuum_flight_balances_mass_momentum_and_energy() {
         if *t > curve.burn_end_s() {
             // The coast: constant mass, conservative gravity, E = T + U
             // with U = m g z of the centre of mass.
-            let z_centre = y[2] + (rotation(y) * vec3(q, com_at)).z;
+            let z_centre = y[2] + (rotation(&body, y) * vec3(q, com_at)).z;
             coast_energy.push(q[ke_at] + m * G * z_centre);
         }
     }
@@ -636,6 +641,7 @@ fn galilean_differences(tolerance: f64) -> ([f64; 5], f64) {
         assert_eq!(recorder.samples.len(), grid.len());
         runs.push(recorder.samples);
     }
+    let system = free_flight(wind, axis_velocity);
     let mut worst = [0.0_f64; 5];
     let mut scale = [0.0_f64; 5];
     let mut turned = 0.0;
@@ -645,9 +651,9 @@ fn galilean_differences(tolerance: f64) -> ([f64; 5], f64) {
         let differences = [
             (vec3(a, 0) - wind * *t - vec3(b, 0)).norm(),
             (vec3(a, 3) - wind - vec3(b, 3)).norm(),
-            (rotation(a) - rotation(b)).amax(),
+            (rotation(&system, a) - rotation(&system, b)).amax(),
             (vec3(a, 10) - vec3(b, 10)).norm(),
-            (a[13] - b[13]).abs(),
+            (a[PROPELLANT_AT] - b[PROPELLANT_AT]).abs(),
         ];
         for (w, d) in worst.iter_mut().zip(differences) {
             *w = w.max(d);
@@ -656,10 +662,10 @@ fn galilean_differences(tolerance: f64) -> ([f64; 5], f64) {
         scale[1] = scale[1].max(vec3(b, 3).norm());
         scale[3] = scale[3].max(vec3(b, 10).norm());
         turned += 0.25 * vec3(b, 10).norm();
-        scale[4] = scale[4].max(b[13] + flight_dry_mass_kg());
+        scale[4] = scale[4].max(b[PROPELLANT_AT] + flight_dry_mass_kg());
         wind_effect = wind_effect.max(
-            (rotation(c) * Vec3::z())
-                .angle(&(rotation(b) * Vec3::z()))
+            (rotation(&system, c) * Vec3::z())
+                .angle(&(rotation(&system, b) * Vec3::z()))
                 .to_degrees(),
         );
     }

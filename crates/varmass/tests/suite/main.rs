@@ -37,6 +37,7 @@ mod launch_rail;
 mod library_api;
 mod meshcherskiy_particle;
 mod motor_thrust_curves;
+mod non_rolling_axes;
 mod output_sampling;
 mod parachute_wind;
 mod phase_driver_edge_cases;

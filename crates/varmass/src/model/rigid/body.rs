@@ -210,6 +210,10 @@ pub struct RigidBody {
     pub rail: Option<Rail>,
     /// Quantities of the kinematics published after the body's own.
     pub reports: Vec<BodyReport>,
+    /// A body axis (unit once built) about which the attitude is integrated
+    /// as non-rolling axes and a roll angle (theory (V.84)); `None`: the
+    /// attitude of body axes. Free flight and a fixed point only.
+    pub non_rolling_axis: Option<Vec3>,
 }
 
 impl RigidBody {
@@ -236,6 +240,7 @@ impl RigidBody {
             stop_on: Vec::new(),
             rail: None,
             reports: Vec::new(),
+            non_rolling_axis: None,
         }
     }
 
@@ -248,6 +253,20 @@ impl RigidBody {
     /// Sets the initial attitude.
     pub fn attitude(mut self, attitude: UnitQuat) -> Self {
         self.attitude = attitude;
+        self
+    }
+
+    /// Integrates the attitude in non-rolling axes about the body axis
+    /// `axis` (theory (V.84)): the state holds the attitude of axes that
+    /// share the body's `axis` but do not turn about it, the angular
+    /// velocity in them, and the roll angle of the body about `axis`. The
+    /// same motion as with body axes (an exact change of variables, for
+    /// any body); for a body whose mass, streams and loads are symmetric
+    /// about `axis` (a finned rocket spinning on its axis) the spin no
+    /// longer turns the state's components, and the integrator takes
+    /// longer steps. Free flight and a fixed point only.
+    pub fn non_rolling(mut self, axis: Vec3) -> Self {
+        self.non_rolling_axis = Some(axis);
         self
     }
 
@@ -380,6 +399,9 @@ impl RigidBody {
 
     fn normalise(&mut self) {
         if let Support::FixedAxis { axis } = &mut self.support {
+            *axis /= axis.norm();
+        }
+        if let Some(axis) = &mut self.non_rolling_axis {
             *axis /= axis.norm();
         }
         if let Some(rail) = &mut self.rail {

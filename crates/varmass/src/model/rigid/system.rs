@@ -7,7 +7,11 @@
 //! free flight `[x, y, z, vx, vy, vz, qw, ..., omega_z, m_<element>...]`
 //! with (x, y, z), (vx, vy, vz) the inertial position and velocity of the
 //! origin B of body axes, q the attitude (body to inertial, not renormalised
-//! in the state) and ω in body axes.
+//! in the state) and ω in body axes. With non-rolling axes about a body
+//! axis ([`RigidBody::non_rolling`], (V.84)) the attitude and ω are those
+//! of the non-rolling axes and in them, and the roll angle `roll` follows
+//! ω: `[x, ..., vz, qw_n, qx_n, qy_n, qz_n, omega_n_x, omega_n_y,
+//! omega_n_z, roll, m_<element>...]` (likewise on a fixed point).
 
 use std::sync::Arc;
 
@@ -24,9 +28,11 @@ mod evaluate;
 mod held;
 mod model;
 mod quantities;
+mod rolling;
 use crate::integrate::{Crossing, DynState, EventSpec, OdeSystem, State, DYN_CAPACITY};
 use crate::math::{Mat3, Quat, UnitQuat, Vec3};
 use crate::model::{EventAction, Model, ModelError, StreamKind};
+use rolling::Roll;
 
 /// An extra load on a fixed axis, for bodies coupled to others through it
 /// (the hanging rope of [`crate::model::DrumRope`]): the axial equation
@@ -67,6 +73,8 @@ struct Layout {
     angle: Option<usize>,
     /// First component of ω (the only one on a fixed axis).
     omega: usize,
+    /// The roll angle about the non-rolling axis (V.84).
+    roll: Option<usize>,
     /// First element mass.
     masses: usize,
     len: usize,
@@ -80,6 +88,8 @@ struct Frame {
     angle: Option<f64>,
     position: Vec3,
     velocity: Vec3,
+    /// The roll of body axes in the non-rolling axes of the state (V.84).
+    roll: Option<Roll>,
 }
 
 /// An element is empty when its mass falls below −`EMPTY_SLACK` × its
@@ -181,20 +191,24 @@ impl StillMass {
 impl RigidBodySystem {
     pub(crate) fn new(config: RigidBody) -> Result<Self, ModelError> {
         let n = config.elements.len();
+        // The roll angle (V.84) after ω, when the attitude is non-rolling.
+        let rolls = usize::from(config.non_rolling_axis.is_some());
         let layout = match config.support {
             Support::FixedPoint => Layout {
                 translation: None,
                 attitude: Some(0),
                 angle: None,
                 omega: 4,
-                masses: 7,
-                len: 7 + n,
+                roll: (rolls == 1).then_some(7),
+                masses: 7 + rolls,
+                len: 7 + rolls + n,
             },
             Support::FixedAxis { .. } => Layout {
                 translation: None,
                 attitude: None,
                 angle: Some(0),
                 omega: 1,
+                roll: None,
                 masses: 2,
                 len: 2 + n,
             },
@@ -203,8 +217,9 @@ impl RigidBodySystem {
                 attitude: Some(6),
                 angle: None,
                 omega: 10,
-                masses: 13,
-                len: 13 + n,
+                roll: (rolls == 1).then_some(13),
+                masses: 13 + rolls,
+                len: 13 + rolls + n,
             },
         };
         if layout.len > DYN_CAPACITY {
@@ -319,15 +334,25 @@ impl RigidBodySystem {
 
     fn frame(&self, y: &[f64]) -> Frame {
         let l = &self.layout;
+        let mut roll = None;
         let (attitude, omega, angle) = match (l.attitude, l.angle, self.axis) {
             (Some(a), _, _) => {
                 let q = Quat::new(y[a], y[a + 1], y[a + 2], y[a + 3]);
                 let o = l.omega;
-                (
-                    UnitQuat::new_normalize(q),
-                    Vec3::new(y[o], y[o + 1], y[o + 2]),
-                    None,
-                )
+                let omega = Vec3::new(y[o], y[o + 1], y[o + 2]);
+                match (l.roll, self.config.non_rolling_axis) {
+                    // Non-rolling axes (V.84): the body is N turned by φ.
+                    (Some(r), Some(axis)) => {
+                        let turn = Roll::new(axis, y[r], omega);
+                        roll = Some(turn);
+                        (
+                            UnitQuat::new_normalize(turn.body_quaternion(q)),
+                            turn.in_body_axes(omega),
+                            None,
+                        )
+                    }
+                    _ => (UnitQuat::new_normalize(q), omega, None),
+                }
             }
             (None, Some(i), Some(axis)) => {
                 let phi = y[i];
@@ -353,6 +378,7 @@ impl RigidBodySystem {
             angle,
             position,
             velocity,
+            roll,
         }
     }
 
@@ -540,8 +566,12 @@ impl RigidBodySystem {
             y[a + 1] = q.i;
             y[a + 2] = q.j;
             y[a + 3] = q.k;
+            // Non-rolling axes start as the body's (φ = 0).
             for j in 0..3 {
                 y[l.omega + j] = c.angular_velocity_rad_s[j];
+            }
+            if let Some(r) = l.roll {
+                y[r] = 0.0;
             }
         }
         if let (Some(i), Some(axis)) = (l.angle, self.axis) {

@@ -48,6 +48,16 @@ impl RigidBody {
                 positive("dry.mass_kg", d.mass_kg)?;
             }
         }
+        if let Some(axis) = &self.non_rolling_axis {
+            vector("non_rolling_axis", axis)?;
+            positive("non_rolling_axis (length)", axis.norm())?;
+            if matches!(self.support, Support::FixedAxis { .. }) {
+                return Err(ModelError::Inconsistent {
+                    parameter: "non_rolling_axis".into(),
+                    reason: "on a fixed axis the angle about the axis is the state already".into(),
+                });
+            }
+        }
         if let Some(rail) = &self.rail {
             rail.validate(&self.support, &self.angular_velocity_rad_s)?;
         }

@@ -13,6 +13,10 @@
 //! no stream runs keeps its mass properties and the Cholesky factor of its
 //! inertia about the centre of mass (`StillMass`): the same numbers, bit
 //! for bit, without the laws and the factorisation at every call.
+//!
+//! With non-rolling axes (V.84) the balance is the same, in body axes from
+//! the body's attitude and ω (`Frame`); only the attitude's and ω's rates
+//! are then written for the state's non-rolling axes, with the roll's.
 
 use super::{AxisLoad, RigidBodySystem};
 use crate::math::{Mat3, Quat, Vec3};
@@ -194,9 +198,23 @@ impl RigidBodySystem {
                 }
             }
         }
+        // Non-rolling axes (V.84): ω̇_N from the body's ω′, the axes turn
+        // at Ω = ω_N − p a, and φ̇ = p.
+        let turning = match (&frame.roll, l.roll) {
+            (Some(roll), Some(r)) => {
+                let o = l.omega;
+                let rate = roll.state_rate(Vec3::new(out[o], out[o + 1], out[o + 2]));
+                for j in 0..3 {
+                    out[o + j] = rate[j];
+                }
+                out[r] = roll.spin_rad_s();
+                roll.axes_rate_rad_s()
+            }
+            _ => omega,
+        };
         if let Some(a) = l.attitude {
             let q = Quat::new(y[a], y[a + 1], y[a + 2], y[a + 3]);
-            let q_dot = q * Quat::from_imag(omega) * 0.5;
+            let q_dot = q * Quat::from_imag(turning) * 0.5;
             out[a] = q_dot.w;
             out[a + 1] = q_dot.i;
             out[a + 2] = q_dot.j;

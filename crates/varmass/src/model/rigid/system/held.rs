@@ -56,6 +56,14 @@ impl RigidBodySystem {
         let (w, u) = (y[a], Vec3::new(y[a + 1], y[a + 2], y[a + 3]));
         let scale = 1.0 / (w * w + u.norm_squared()).sqrt();
         let (w, u) = (w * scale, u * scale);
+        // Non-rolling axes (V.84): a centre off the axis turns with the roll
+        // (one on it, as a rocket's, is where N puts it).
+        let centre_b = match (l.roll, self.config.non_rolling_axis) {
+            (Some(r), Some(axis)) if axis.cross(&centre_b) != Vec3::zeros() => {
+                super::Roll::new(axis, y[r], Vec3::zeros()).in_non_rolling_axes(centre_b)
+            }
+            _ => centre_b,
+        };
         let uc = u.cross(&centre_b);
         let rotated = centre_b + (uc * w + u.cross(&uc)) * 2.0;
         let velocity = Vec3::new(y[i + 3], y[i + 4], y[i + 5]);
@@ -78,6 +86,9 @@ impl RigidBodySystem {
             out[l.omega + j] = 0.0;
         }
         out[a..a + 4].fill(0.0);
+        if let Some(r) = l.roll {
+            out[r] = 0.0;
+        }
         out[l.masses..l.len].fill(0.0);
     }
 }

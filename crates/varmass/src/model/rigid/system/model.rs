@@ -212,7 +212,21 @@ impl Model for RigidBodySystem {
         if self.layout.translation.is_some() {
             push(&mut names, &["x", "y", "z", "vx", "vy", "vz"]);
         }
-        if self.layout.attitude.is_some() {
+        if self.layout.roll.is_some() {
+            push(
+                &mut names,
+                &[
+                    "qw_n",
+                    "qx_n",
+                    "qy_n",
+                    "qz_n",
+                    "omega_n_x",
+                    "omega_n_y",
+                    "omega_n_z",
+                    "roll",
+                ],
+            );
+        } else if self.layout.attitude.is_some() {
             push(
                 &mut names,
                 &["qw", "qx", "qy", "qz", "omega_x", "omega_y", "omega_z"],

@@ -32,7 +32,10 @@
 //! - per stream k: `rate_<name>` (q >= 0, kg/s) and `thrust_<name>`, the
 //!   magnitude q |w| of its reactive force s q w (N);
 //! - per force: `force_<name>` (N), the magnitude of the force as it acts
-//!   now (times its factor); per couple: `moment_<name>` (N m), likewise.
+//!   now (times its factor); per couple: `moment_<name>` (N m), likewise;
+//! - with non-rolling axes (V.84), whose state holds the attitude and ω of
+//!   those axes: the body's own `qw`, `qx`, `qy`, `qz` (body to inertial,
+//!   normalised) and `omega_x`, `omega_y`, `omega_z` (rad/s, body axes).
 //!
 //! A stream's name is written with `_` for every character that is not a
 //! letter, a digit or `_` (`core jet` publishes `rate_core_jet`). Nothing
@@ -142,6 +145,10 @@ impl RigidBodySystem {
         for label in self.moment_labels.iter() {
             push(&mut specs, format!("moment_{}", identifier(label)), "N m");
         }
+        if self.layout.roll.is_some() {
+            all(&mut specs, &["qw", "qx", "qy", "qz"], "");
+            all(&mut specs, &["omega_x", "omega_y", "omega_z"], "rad/s");
+        }
         for report in &self.config.reports {
             for spec in &report.specs {
                 push(&mut specs, spec.name.clone(), &spec.unit);
@@ -249,11 +256,12 @@ impl RigidBodySystem {
                 None => {
                     slots.put3(moment_w);
                     slots.put3(frame.rotation * (about_centre() * omega));
-                    slots.put3(Vec3::new(
-                        rates[l.omega],
-                        rates[l.omega + 1],
-                        rates[l.omega + 2],
-                    ));
+                    let rate = Vec3::new(rates[l.omega], rates[l.omega + 1], rates[l.omega + 2]);
+                    // Non-rolling axes (V.84): ω′ in body axes from ω̇_N.
+                    slots.put3(match &frame.roll {
+                        Some(roll) => roll.body_rate(rate),
+                        None => rate,
+                    });
                 }
             }
         }
@@ -312,6 +320,17 @@ impl RigidBodySystem {
             } else {
                 m.body_n_m(&kin).norm() * factor
             });
+        }
+        if l.roll.is_some() {
+            if slots.wants(7) {
+                let q = frame.attitude.quaternion();
+                for value in [q.w, q.i, q.j, q.k] {
+                    slots.put(value);
+                }
+                slots.put3(omega);
+            } else {
+                slots.skip(7);
+            }
         }
         for report in &self.config.reports {
             let len = report.specs.len();

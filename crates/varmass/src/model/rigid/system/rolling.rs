@@ -1,0 +1,132 @@
+//! Non-rolling axes (theory (V.84)): the attitude of a body integrated as
+//! the attitude of axes N that share a body axis a but do not turn about
+//! it, and the body's roll angle φ about a.
+//!
+//! The body axes are N turned by φ about a: R = R_N R_a(φ) and
+//! q = q_N ⊗ (cos φ/2, a sin φ/2), with
+//! R_a(φ) v = v cos φ + (a × v) sin φ + a (a · v)(1 − cos φ). The state
+//! holds q_N, the body's angular velocity in N axes ω_N = R_a(φ) ω, and φ.
+//! With p = a · ω_N, the spin (the same in both axes, as R_a(φ) a = a), the
+//! axes N turn at Ω = ω_N − p a, and
+//!
+//!   q̇_N = ½ q_N ⊗ (0, Ω),   φ̇ = p,   ω̇_N = R_a(φ) ω′ + p a × ω_N,
+//!
+//! ω′ the body-axes angular acceleration of the balance ((V.14)/(V.15)).
+//! This is an exact change of variables for any body: the balance is still
+//! evaluated in body axes, from the body's attitude and ω. What it buys is
+//! for a body whose mass, streams and loads are symmetric about a: there
+//! ω̇_N and q̇_N do not depend on φ, so a fast spin (a finned rocket's
+//! roll) no longer turns the state's components at the spin rate, and the
+//! integrator's steps follow the slower pitch and yaw motion.
+
+use crate::math::{Quat, Vec3};
+
+/// The roll of body axes in non-rolling axes at one state: the axis, cos φ
+/// and sin φ, and ω in N axes.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Roll {
+    axis: Vec3,
+    cos: f64,
+    sin: f64,
+    /// The body's angular velocity in N axes, rad/s.
+    omega_n: Vec3,
+    /// The roll's quaternion (cos φ/2, a sin φ/2).
+    quaternion: Quat,
+}
+
+impl Roll {
+    /// The roll φ about the unit `axis` with ω `omega_n` in N axes.
+    #[inline]
+    pub(super) fn new(axis: Vec3, phi_rad: f64, omega_n: Vec3) -> Self {
+        let (sin_half, cos_half) = (0.5 * phi_rad).sin_cos();
+        let quaternion = Quat::from_parts(cos_half, axis * sin_half);
+        Self {
+            axis,
+            cos: cos_half * cos_half - sin_half * sin_half,
+            sin: 2.0 * sin_half * cos_half,
+            omega_n,
+            quaternion,
+        }
+    }
+
+    /// The body's attitude q_N ⊗ (cos φ/2, a sin φ/2).
+    #[inline]
+    pub(super) fn body_quaternion(&self, non_rolling: Quat) -> Quat {
+        non_rolling * self.quaternion
+    }
+
+    /// R_a(sign φ) v (Rodrigues).
+    #[inline]
+    fn turn(&self, v: Vec3, sign: f64) -> Vec3 {
+        let a = self.axis;
+        v * self.cos + a.cross(&v) * (sign * self.sin) + a * (a.dot(&v) * (1.0 - self.cos))
+    }
+
+    /// N components of a body-axes vector: R_a(φ) v.
+    #[inline]
+    pub(super) fn in_non_rolling_axes(&self, v: Vec3) -> Vec3 {
+        self.turn(v, 1.0)
+    }
+
+    /// Body components of an N-axes vector: R_a(−φ) v.
+    #[inline]
+    pub(super) fn in_body_axes(&self, v: Vec3) -> Vec3 {
+        self.turn(v, -1.0)
+    }
+
+    /// The spin p = a · ω_N, rad/s: φ̇.
+    #[inline]
+    pub(super) fn spin_rad_s(&self) -> f64 {
+        self.axis.dot(&self.omega_n)
+    }
+
+    /// The angular velocity of the N axes, Ω = ω_N − p a, N axes, rad/s.
+    #[inline]
+    pub(super) fn axes_rate_rad_s(&self) -> Vec3 {
+        self.omega_n - self.axis * self.spin_rad_s()
+    }
+
+    /// ω̇_N = R_a(φ) ω′ + p a × ω_N from the body-axes ω′.
+    #[inline]
+    pub(super) fn state_rate(&self, body_rate: Vec3) -> Vec3 {
+        self.in_non_rolling_axes(body_rate) + self.axis.cross(&self.omega_n) * self.spin_rad_s()
+    }
+
+    /// The body-axes ω′ from the state's ω̇_N (the inverse of
+    /// [`state_rate`](Self::state_rate)).
+    #[inline]
+    pub(super) fn body_rate(&self, state_rate: Vec3) -> Vec3 {
+        self.in_body_axes(state_rate - self.axis.cross(&self.omega_n) * self.spin_rad_s())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Roll;
+    use crate::math::{Quat, UnitQuat, Vec3};
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).norm() <= 1e-14 * (1.0 + b.norm())
+    }
+
+    #[test]
+    fn the_roll_turns_body_vectors_about_the_axis_as_the_quaternion_does() {
+        let axis = Vec3::new(0.3, -0.4, 0.8).normalize();
+        let roll = Roll::new(axis, 2.3, Vec3::new(0.1, 0.2, 0.3));
+        let q = UnitQuat::new_normalize(roll.body_quaternion(Quat::identity()));
+        let v = Vec3::new(1.5, -0.7, 0.2);
+        assert!(close(roll.in_non_rolling_axes(v), q * v));
+        assert!(close(roll.in_body_axes(roll.in_non_rolling_axes(v)), v));
+        assert!(close(roll.in_non_rolling_axes(axis), axis));
+    }
+
+    #[test]
+    fn the_state_rate_and_the_body_rate_are_inverse_and_the_axes_do_not_spin() {
+        let axis = Vec3::new(0.0, 0.0, 1.0);
+        let roll = Roll::new(axis, -7.9, Vec3::new(0.4, -0.1, 20.0));
+        assert!(roll.axes_rate_rad_s().z.abs() < 1e-15);
+        assert_eq!(roll.spin_rad_s(), 20.0);
+        let rate = Vec3::new(3.0, -2.0, 0.5);
+        assert!(close(roll.body_rate(roll.state_rate(rate)), rate));
+    }
+}
