@@ -38,9 +38,11 @@
 //! lag = 1.5                           # s
 //! ```
 //!
-//! State: the library's free rigid body, `x y z vx vy vz qw qx qy qz
-//! omega_x omega_y omega_z m_propellant` (x east, y north, z up, of the
-//! origin of body axes at the rocket's axis coordinate 0); events
+//! State: the library's free rigid body in non-rolling axes about the
+//! rocket's axis (theory (V.84)), `x y z vx vy vz qw_n qx_n qy_n qz_n
+//! omega_n_x omega_n_y omega_n_z roll m_propellant` (x east, y north, z up,
+//! of the origin of body axes at the rocket's axis coordinate 0; the body's
+//! `qw..qz` and `omega_x..z` are quantities); events
 //! `rail_exit`, `max_speed`, `apogee`, each parachute's, `landing`. The
 //! summary's `flight` block gives the centre of dry mass's apogee (the
 //! height RocketPy reports), the maxima, margins and landing (theory §9.5).
