@@ -5,7 +5,8 @@
 //! 1e-8; BENCHMARKS.md, "6-DOF flight (Calisto)"), by
 //! DOP853 switching to RODAS under the canopies once Hairer's test finds
 //! the steps held by stability (`VARMASS_CALISTO_EXPLICIT=1`: DOP853
-//! throughout).
+//! throughout), the attitude in non-rolling axes (theory (V.84);
+//! `VARMASS_CALISTO_BODY_AXES=1`: in body axes, the flight before them).
 //!
 //! - `calisto/flight`: `simulate` on the built flight (the motor's
 //!   tabulation and the build outside the timed loop; `start` resets the
@@ -75,11 +76,16 @@ fn build_from(aero: &varmass::aero::Aerodynamics) -> varmass::flight::Flight {
     .expect("Calisto builds")
 }
 
+/// Calisto with both parachutes, in non-rolling axes unless
+/// `VARMASS_CALISTO_BODY_AXES` is set.
+fn calisto_flight() -> RocketFlight {
+    calisto::calisto_with_parachutes()
+        .non_rolling(std::env::var_os("VARMASS_CALISTO_BODY_AXES").is_none())
+}
+
 /// CPU time per flight over a batch, printed with the RHS evaluations.
 fn cpu_report() {
-    let mut built = calisto::calisto_with_parachutes()
-        .build()
-        .expect("Calisto builds");
+    let mut built = calisto_flight().build().expect("Calisto builds");
     let mut solver = solver();
     let run = simulate(&mut built.model, &mut solver, T_END_S, &mut ()).expect("flies");
     let apogee = run
@@ -137,9 +143,7 @@ fn rhs_loop<M: OdeSystem<State = DynState>>(model: &mut M, t: f64, y: &DynState,
 /// per phase from one callgrind run per cut, collecting `*flight_to*` or
 /// `*rhs_loop*` (BENCHMARKS.md).
 fn phase_report(only: usize) {
-    let mut built = calisto::calisto_with_parachutes()
-        .build()
-        .expect("Calisto builds");
+    let mut built = calisto_flight().build().expect("Calisto builds");
     let mut solver = solver();
     let run = simulate(&mut built.model, &mut solver, T_END_S, &mut ()).expect("flies");
     let mut cuts: Vec<(String, f64)> = run.events.iter().map(|e| (e.name.clone(), e.t)).collect();

@@ -11,6 +11,7 @@ use varmass::integrate::{DynState, NoObserver, Options, Solver, State};
 use varmass::math::{UnitQuat, Vec3};
 use varmass::model::rigid::{
     BodyRate, BodyStream, DryPart, InertiaLaw, JetVelocity, MassElement, Rail, RigidBody, Support,
+    LIFT_OFF,
 };
 use varmass::model::{
     simulate, Action, Augmented, Density, EventTrigger, Force, ModelAction, ModelError, RateLaw,
@@ -144,9 +145,15 @@ fn a_body_whose_thrust_is_below_its_weight_along_the_rail_waits_without_sinking(
     assert!(relative(out.t, 0.9 * t_lift) < 1e-15);
     // Then it climbs from m_lift at rest, and leaves after its travel.
     let out = fly(rocket(2.0, 13.0, q, c, length), 13.0);
+    // The lift-off is located where the free acceleration along the rail
+    // rises through zero, and there nothing has moved yet.
+    let lift = out.events.iter().find(|e| e.name == LIFT_OFF).unwrap();
+    assert!(relative(lift.t, t_lift) < 1e-12, "{} vs {t_lift}", lift.t);
+    let y = lift.y.as_slice();
+    assert_eq!(&y[..6], &[100.0, 50.0, 10.0, 0.0, 0.0, 0.0]);
     let exit = out.events.iter().find(|e| e.name == "rail_exit").unwrap();
     let t = t_lift + time_to(c, q, m_lift, length, 13.0 - t_lift - 1e-9);
-    assert!(relative(exit.t, t) < 1e-7, "{} vs {t}", exit.t);
+    assert!(relative(exit.t, t) < 1e-9, "{} vs {t}", exit.t);
 }
 
 #[test]

@@ -52,6 +52,7 @@ mod round_planet;
 mod scenario_mechanisms;
 mod scenarios_as_plain_odes;
 mod scenarios_through_the_general_model;
+
 mod simultaneous_terminal_events;
 mod solid_motor_grains;
 mod standard_atmospheres;

@@ -99,4 +99,4 @@ pub use load::{BodyLoad, LoadFunction};
 pub use rail::Rail;
 pub use report::{BodyReport, ReportFunction};
 pub use stream::{BodyRate, BodyRateFunction, BodyStream, BodyVectorFunction, JetVelocity};
-pub use system::{AxisLoad, RigidBodySystem, RAIL_EXIT};
+pub use system::{AxisLoad, RigidBodySystem, LIFT_OFF, RAIL_EXIT};

@@ -15,7 +15,10 @@ use crate::model::error::{finite, positive, ModelError};
 /// the free one along the rail, and it is held (no acceleration) while it
 /// is at rest and that part points down the rail: a rocket whose thrust
 /// does not yet exceed its weight's component along the rail waits on the
-/// rail instead of sinking through it. Then the event `rail_exit` frees it.
+/// rail instead of sinking through it. A body that starts at rest is held
+/// until the event `lift_off` (the part along the rail rising through zero,
+/// located, so that no step straddles the switch). Then the event
+/// `rail_exit` frees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rail {
     /// Direction up the rail, inertial (normalised when built).

@@ -53,6 +53,8 @@ enum Role {
     Watch(usize),
     /// The body leaves its launch rail.
     RailExit,
+    /// The body, held at rest on its rail, starts to move up it.
+    LiftOff,
 }
 
 #[derive(Debug, Clone)]
@@ -100,6 +102,11 @@ const EMPTY_SLACK: f64 = 1e-13;
 /// The event of a body leaving its launch rail.
 pub const RAIL_EXIT: &str = "rail_exit";
 
+/// The event of a body held at rest on its launch rail starting to move up
+/// it: the free acceleration's part along the rail rising through zero
+/// (V.28).
+pub const LIFT_OFF: &str = "lift_off";
+
 /// A rigid body of variable mass ready to integrate (build it with
 /// [`RigidBody::build`]).
 #[derive(Debug, Clone)]
@@ -134,6 +141,9 @@ pub struct RigidBodySystem {
     fired: Vec<bool>,
     /// Whether the body is still held by its launch rail (V.28).
     on_rail: bool,
+    /// Whether it is held at rest on the rail until [`LIFT_OFF`] (V.28):
+    /// its state then does not move but for the masses.
+    held_on_rail: bool,
     /// Whether an action stopped the rotation and holds the attitude (V.29).
     attitude_held: bool,
     /// Each element's inertia term at the masses the current phase started
@@ -283,6 +293,11 @@ impl RigidBodySystem {
         }
         if config.rail.is_some() {
             events.push(EventEntry {
+                name: LIFT_OFF.into(),
+                role: Role::LiftOff,
+                action: action(LIFT_OFF, EventAction::Transition),
+            });
+            events.push(EventEntry {
                 name: RAIL_EXIT.into(),
                 role: Role::RailExit,
                 action: action(RAIL_EXIT, EventAction::Transition),
@@ -290,6 +305,7 @@ impl RigidBodySystem {
         }
         let mut system = Self {
             on_rail: config.rail.is_some(),
+            held_on_rail: false,
             attitude_held: false,
             known_inertia: Vec::new(),
             still: None,
@@ -503,6 +519,14 @@ impl RigidBodySystem {
                 ),
                 _ => -1.0,
             },
+            // The free acceleration's part along the rail while held; then
+            // a constant above zero.
+            Role::LiftOff => match (&self.config.rail, self.layout.translation) {
+                (Some(rail), Some(_)) if self.held_on_rail => rail
+                    .direction
+                    .dot(&self.unconstrained_acceleration_m_s2(t, y)),
+                _ => 1.0,
+            },
             Role::Watch(w) => match &self.config.watches[w].condition {
                 BodyCondition::Time { .. } => 1.0,
                 BodyCondition::State { function, .. } => function(t, y),
@@ -538,7 +562,11 @@ impl RigidBodySystem {
                     *m = 0.0;
                 }
             }
-            Role::RailExit => self.on_rail = false,
+            Role::RailExit => {
+                self.on_rail = false;
+                self.held_on_rail = false;
+            }
+            Role::LiftOff => self.held_on_rail = false,
             Role::Watch(_) => {}
         }
     }
@@ -673,6 +701,7 @@ impl OdeSystem for RigidBodySystem {
                 | BodyCondition::State { crossing, .. } => EventSpec::state(*crossing, terminal),
             },
             Role::RailExit => EventSpec::state(Crossing::Falling, terminal),
+            Role::LiftOff => EventSpec::state(Crossing::Rising, terminal),
         }
     }
 

@@ -23,6 +23,16 @@ use crate::math::{Mat3, Quat, Vec3};
 use crate::model::rigid::body::MassModel;
 use crate::model::rigid::inertia::MassProperties;
 
+/// How the balance takes the launch rail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum RailView {
+    /// As it acts now: held at rest before the lift-off, then the part of
+    /// the free acceleration along it (V.28).
+    AsIs,
+    /// Not at all: the free acceleration (the lift-off's event function).
+    Unconstrained,
+}
+
 impl RigidBodySystem {
     /// The right-hand side into `out` (the first `state_len()` components of
     /// `y`), with an extra load on a fixed axis; returns the mass properties
@@ -37,6 +47,26 @@ impl RigidBodySystem {
         self.balance(t, y, out, load, true)
     }
 
+    /// On the rail, B's acceleration as if nothing held it (no rail, no
+    /// hold), inertial, m/s²: the lift-off event's function (V.28). No
+    /// allocation.
+    pub(super) fn unconstrained_acceleration_m_s2(&self, t: f64, y: &[f64]) -> Vec3 {
+        let mut out = [0.0; crate::integrate::DYN_CAPACITY];
+        let l = self.layout;
+        self.balance_with(
+            t,
+            y,
+            &mut out[..l.len],
+            AxisLoad::default(),
+            false,
+            RailView::Unconstrained,
+        );
+        match l.translation {
+            Some(i) => Vec3::new(out[i + 3], out[i + 4], out[i + 5]),
+            None => Vec3::zeros(),
+        }
+    }
+
     /// [`evaluate`](Self::evaluate); with `full` false the inertia and its
     /// rate are left zero in the returned properties where the equations do
     /// not use them (the integrator's right-hand side).
@@ -48,6 +78,20 @@ impl RigidBodySystem {
         out: &mut [f64],
         load: AxisLoad,
         full: bool,
+    ) -> MassProperties {
+        self.balance_with(t, y, out, load, full, RailView::AsIs)
+    }
+
+    /// [`balance`](Self::balance), with the rail's constraint as `view` says.
+    #[inline(always)]
+    fn balance_with(
+        &self,
+        t: f64,
+        y: &[f64],
+        out: &mut [f64],
+        load: AxisLoad,
+        full: bool,
+        view: RailView,
     ) -> MassProperties {
         let l = self.layout;
         let frame = self.frame(y);
@@ -164,10 +208,18 @@ impl RigidBodySystem {
                 }
                 let (omega_dot, accel) = match (&self.config.rail, self.on_rail) {
                     // On the rail ω = 0: B's free acceleration is f / m,
-                    // of which the rail lets the part along it act (V.28).
+                    // of which the rail lets the part along it act, and
+                    // none while it holds the body at rest before the lift-off
+                    // (V.28).
                     (Some(rail), true) => (
                         Vec3::zeros(),
-                        rail.acceleration_m_s2(&(rotation * (f / mass)), &frame.velocity),
+                        match view {
+                            RailView::Unconstrained => rotation * (f / mass),
+                            RailView::AsIs if self.held_on_rail => Vec3::zeros(),
+                            RailView::AsIs => {
+                                rail.acceleration_m_s2(&(rotation * (f / mass)), &frame.velocity)
+                            }
+                        },
                     ),
                     // Attitude held (V.29): ω = 0, B moves as a particle.
                     _ if self.attitude_held => (Vec3::zeros(), rotation * (f / mass)),

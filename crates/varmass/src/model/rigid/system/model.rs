@@ -6,6 +6,7 @@
 
 use super::{l_mass, BodyCondition, RigidBodySystem, Role, StillMass};
 use crate::integrate::{DynState, State};
+use crate::model::rigid::body::Support;
 use crate::model::simulation::at_least;
 use crate::model::{
     EventAction, InvariantViolation, Model, ModelAction, ModelError, ModelEvent, QuantitySpec,
@@ -77,6 +78,9 @@ impl Model for RigidBodySystem {
                             .is_some_and(|end| at(self.started_at_s[k] + end))
                 }
                 Role::RailExit => self.on_rail && self.event_value_slice(i, t, y) <= 0.0,
+                // Held at rest with the free acceleration already up the
+                // rail (or none): it lifts off at once.
+                Role::LiftOff => self.held_on_rail && self.event_value_slice(i, t, y) >= 0.0,
                 Role::Watch(w) => match &self.config.watches[w].condition {
                     BodyCondition::Time { time_s } => {
                         !self.fired[i] && at(*time_s) && *time_s >= self.config.start_time_s
@@ -120,6 +124,14 @@ impl Model for RigidBodySystem {
         self.fired.clear();
         self.fired.resize(self.events.len(), false);
         self.on_rail = self.config.rail.is_some();
+        // Held at rest on the rail until it lifts off, when it starts at
+        // rest (V.28).
+        self.held_on_rail = match (&self.config.rail, &self.config.support) {
+            (Some(rail), Support::Free { velocity_m_s, .. }) => {
+                rail.direction.dot(velocity_m_s) <= 0.0
+            }
+            _ => false,
+        };
         self.attitude_held = false;
         self.started_at_s.fill(self.config.start_time_s);
         self.dropped.fill(false);
