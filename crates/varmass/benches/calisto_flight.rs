@@ -100,20 +100,34 @@ fn cpu_report() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(200);
     let start = process_cpu_s();
-    for _ in 0..n {
-        black_box(simulate(&mut built.model, &mut solver, T_END_S, &mut ()).is_ok());
+    // Batches of 20 flights (one batch under 20): this machine's speed
+    // wanders within a run, so the quickest batch is printed besides the
+    // mean, as timeit and RocketPy's own script do.
+    let batch = n.min(20);
+    let mut quickest = f64::INFINITY;
+    let mut done = 0;
+    while done < n {
+        let size = batch.min(n - done);
+        let batch_start = process_cpu_s();
+        for _ in 0..size {
+            black_box(simulate(&mut built.model, &mut solver, T_END_S, &mut ()).is_ok());
+        }
+        quickest = quickest.min((process_cpu_s() - batch_start) / size as f64);
+        done += size;
     }
     let per_flight = (process_cpu_s() - start) / n as f64;
     eprintln!(
         "calisto flight at tolerance {BENCH_TOLERANCE:e}: apogee {top:.3} m AGL, landing at {:.3} s, \
          {} RHS evaluations, {} steps ({} rejected), {} events; \
-         CPU {:.1} µs per flight over {n} flights; RocketPy 1.218 s CPU: {:.0} times",
+         CPU {:.1} µs per flight over {n} flights (quickest batch of {batch}: {:.1} µs); \
+         RocketPy 1.218 s CPU: {:.0} times",
         run.t,
         run.stats.rhs_evals,
         run.stats.steps_accepted,
         run.stats.steps_rejected,
         run.events.len(),
         per_flight * 1e6,
+        quickest * 1e6,
         ROCKETPY_CPU_S / per_flight
     );
 }

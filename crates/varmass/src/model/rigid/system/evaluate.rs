@@ -93,7 +93,7 @@ impl RigidBodySystem {
         full: bool,
         view: RailView,
     ) -> MassProperties {
-        let l = self.layout;
+        let l = &self.layout;
         let frame = self.frame(y);
         let masses = self.masses(y);
         // A phase in which nothing flows keeps its mass properties (`still`).

@@ -40,7 +40,7 @@ impl RigidBodySystem {
     /// for the attitude, ω and the element masses. Call only where
     /// [`holds_as_particle`](Self::holds_as_particle).
     pub(super) fn held_particle(&self, t: f64, y: &[f64], out: &mut [f64]) {
-        let l = self.layout;
+        let l = &self.layout;
         let (Some(i), Some(a)) = (l.translation, l.attitude) else {
             unreachable!("holds_as_particle checked a free body");
         };

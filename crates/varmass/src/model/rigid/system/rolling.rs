@@ -38,7 +38,7 @@ impl Roll {
     /// The roll φ about the unit `axis` with ω `omega_n` in N axes.
     #[inline]
     pub(super) fn new(axis: Vec3, phi_rad: f64, omega_n: Vec3) -> Self {
-        let (sin_half, cos_half) = (0.5 * phi_rad).sin_cos();
+        let (sin_half, cos_half) = sin_cos(0.5 * phi_rad);
         let quaternion = Quat::from_parts(cos_half, axis * sin_half);
         Self {
             axis,
@@ -100,9 +100,98 @@ impl Roll {
     }
 }
 
+/// sin x and cos x, to a few units in the last place of the reduced
+/// argument. Written here because the right-hand side of a spinning rocket
+/// takes it at every call for roll angles of hundreds of radians, where
+/// libm's `sin_cos` (about 100 instructions there) costs a few per cent of
+/// the whole flight. The reduction is Cody–Waite by π/2 in two parts
+/// (x − k π/2 with an error of about k · 1e-32 rad from the split, and
+/// 2.2e-16 |x| from rounding x itself, far below the state's own error in
+/// φ, rtol |φ|); the kernels on [−π/4, π/4] are fdlibm's `__kernel_sin`
+/// and `__kernel_cos` polynomials (musl, public domain), error < 1 ulp.
+/// Not for |x| beyond 1e9 (the split's k must stay exact).
+#[inline]
+// The constants as fdlibm prints them (each rounds to the f64 it names).
+#[allow(clippy::excessive_precision)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    // π/2 as fdlibm splits it: its first 33 bits (k · PIO2_HI is exact
+    // for |k| < 2^20) and the rest.
+    const PIO2_HI: f64 = 1.570_796_326_734_125_614_17e0;
+    const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
+    ];
+    if !(x.abs() < 1e6) {
+        return x.sin_cos();
+    }
+    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let z = r * r;
+    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
+    let tail = z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    let half_z = 0.5 * z;
+    let w = 1.0 - half_z;
+    let cos = w + (((1.0 - w) - half_z) + tail);
+    // The quadrant k mod 4.
+    match (k as i64).rem_euclid(4) {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Roll;
+    use super::{sin_cos, Roll};
+
+    #[test]
+    fn sin_cos_agrees_with_libm_to_a_few_units_in_the_last_place() {
+        let mut worst = 0.0_f64;
+        for i in -200_000..=200_000 {
+            // Through ±2000 rad, and the quadrants' edges.
+            let x = i as f64 * 0.01 + 1e-3 * (i as f64).sin();
+            let (s, c) = sin_cos(x);
+            let (ls, lc) = x.sin_cos();
+            worst = worst.max((s - ls).abs()).max((c - lc).abs());
+        }
+        // A few units in the last place of values of at most 1.
+        assert!(worst < 4e-16, "{worst:e}");
+        for x in [
+            0.0,
+            1e-300,
+            -1e-8,
+            std::f64::consts::FRAC_PI_4,
+            9.9e5,
+            -1e6,
+            1e12,
+            f64::NAN,
+        ] {
+            let (s, c) = sin_cos(x);
+            let (ls, lc) = x.sin_cos();
+            assert!(
+                (s - ls).abs() <= 1e-15 || (s.is_nan() && ls.is_nan()),
+                "{x}: {s} {ls}"
+            );
+            assert!(
+                (c - lc).abs() <= 1e-15 || (c.is_nan() && lc.is_nan()),
+                "{x}: {c} {lc}"
+            );
+        }
+    }
     use crate::math::{Quat, UnitQuat, Vec3};
 
     fn close(a: Vec3, b: Vec3) -> bool {
