@@ -134,7 +134,7 @@ fn sin_cos(x: f64) -> (f64, f64) {
         2.087_572_321_298_174_827_90e-9,
         -1.135_964_755_778_819_482_65e-11,
     ];
-    if !(x.abs() < 1e6) {
+    if x.is_nan() || x.abs() >= 1e6 {
         return x.sin_cos();
     }
     let k = (x * std::f64::consts::FRAC_2_PI).round();
