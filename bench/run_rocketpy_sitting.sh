@@ -7,7 +7,8 @@
 # With a baseline (the calisto_flight bench binary and the varmass binary of an
 # earlier commit), each varmass run is alternated with the baseline's.
 # Environment: CARGO_TARGET_DIR, VENV (default /work/peers-venv, RocketPy 1.13),
-# SHARED (default ../shared/bench beside the repository). About 3 minutes.
+# SHARED (default ../shared/bench beside the repository). About 4 minutes.
+# The baseline reads this tree's examples/mc-calisto.toml.
 set -eu
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 SHARED=${SHARED:-$REPO/../shared/bench}
@@ -20,18 +21,19 @@ case "$BENCH" in /*) ;; *) BENCH=$REPO/$BENCH ;; esac
 R=$REPO/bench/results/$(git rev-parse --short HEAD)/rocketpy_sitting
 mkdir -p "$R"
 stamp() { echo "== $1 $(date -u +%H:%M:%S) (load $(cut -d' ' -f1-3 /proc/loadavg))"; }
-flights() { VARMASS_CALISTO_FLIGHTS=200 "$1" --bench none 2>&1 | grep '^calisto flight'; }
+flights() { VARMASS_CALISTO_FLIGHTS=300 "$1" --bench none 2>&1 | grep '^calisto flight'; }
 mc() { /usr/bin/time -f "wall %e s user %U s sys %S s max RSS %M kB" "$@" >/dev/null 2>>"$R/mc.txt"; }
 : > "$R/flight.txt"
 : > "$R/mc.txt"
-stamp "RocketPy Flight x3" >> "$R/flight.txt"
-(cd "$SHARED" && "$VENV/bin/python" rocketpy_calisto.py --runs 3 --mc-n 0 --mc-runs 0 \
-    --json "$R/rocketpy_flight.json") >> "$R/flight.txt" 2>&1
-for i in 1 2 3; do
-  stamp "varmass calisto_flight run $i" >> "$R/flight.txt"
+# Four rounds, each RocketPy's Flight twice, then varmass (and the baseline).
+for i in 1 2 3 4; do
+  stamp "RocketPy Flight x2, round $i" >> "$R/flight.txt"
+  (cd "$SHARED" && "$VENV/bin/python" rocketpy_calisto.py --runs 2 --mc-n 0 --mc-runs 0 \
+      --json "$R/rocketpy_flight_$i.json") 2>&1 | grep -E 'Flight\(\) full flight' >> "$R/flight.txt"
+  stamp "varmass calisto_flight round $i" >> "$R/flight.txt"
   flights "$BENCH" >> "$R/flight.txt"
   if [ $# -ge 1 ]; then
-    stamp "baseline calisto_flight run $i" >> "$R/flight.txt"
+    stamp "baseline calisto_flight round $i" >> "$R/flight.txt"
     flights "$1" >> "$R/flight.txt"
   fi
 done
@@ -42,8 +44,8 @@ for i in 1 2 3 4 5; do
   stamp "varmass mc 1000 flights, 2 threads, run $i" >> "$R/mc.txt"
   mc "$T/release/varmass" mc examples/mc-calisto.toml --samples 1000 --threads 2
   if [ $# -ge 2 ]; then
-    stamp "baseline mc 1000 flights, 2 threads, its tolerance 1e-7, run $i" >> "$R/mc.txt"
-    mc "$2" mc examples/mc-calisto.toml --samples 1000 --threads 2 --rtol 1e-7 --atol 1e-7
+    stamp "baseline mc 1000 flights, 2 threads, run $i" >> "$R/mc.txt"
+    mc "$2" mc examples/mc-calisto.toml --samples 1000 --threads 2
   fi
 done
 stamp "varmass mc 1000 flights, 1 thread" >> "$R/mc.txt"
