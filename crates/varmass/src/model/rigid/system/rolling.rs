@@ -137,7 +137,10 @@ fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1e6 {
         return x.sin_cos();
     }
-    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    // The nearest integer by the 1.5 · 2^52 shift (|k| < 2^20 here): two
+    // additions where `round` is a call into libm.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + SHIFT) - SHIFT;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
     let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
