@@ -348,6 +348,7 @@ impl RigidBodySystem {
         self.active[k]
     }
 
+    #[inline(always)]
     fn frame(&self, y: &[f64]) -> Frame {
         let l = &self.layout;
         let mut roll = None;
