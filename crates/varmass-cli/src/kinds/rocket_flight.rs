@@ -43,7 +43,7 @@
 //! omega_n_x omega_n_y omega_n_z roll m_propellant` (x east, y north, z up,
 //! of the origin of body axes at the rocket's axis coordinate 0; the body's
 //! `qw..qz` and `omega_x..z` are quantities); events
-//! `rail_exit`, `max_speed`, `apogee`, each parachute's, `landing`. The
+//! `lift_off`, `rail_exit`, `max_speed`, `apogee`, each parachute's, `landing`. The
 //! summary's `flight` block gives the centre of dry mass's apogee (the
 //! height RocketPy reports), the maxima, margins and landing (theory §9.5).
 
