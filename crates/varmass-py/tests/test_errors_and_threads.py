@@ -139,10 +139,14 @@ def test_other_python_threads_run_while_a_run_solves():
 
 def test_ctrl_c_interrupts_a_long_run():
     # A run of minutes; SIGINT after it starts must end it with
-    # KeyboardInterrupt within a second or so.
+    # KeyboardInterrupt within a second or so. The child installs Python's
+    # own SIGINT handler, as an interactive session has it: a child started
+    # from a background job of a non-interactive shell inherits SIGINT
+    # ignored, and Python then leaves it ignored (no KeyboardInterrupt).
     program = textwrap.dedent(
         f"""
-        import sys, time, varmass
+        import signal, sys, time, varmass
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         sys.path.insert(0, {str(REPOSITORY / 'crates' / 'varmass-py' / 'tests')!r})
         from test_errors_and_threads import oscillator
         scenario = varmass.loads(oscillator(span=1e9, steps=2_000_000_000))
@@ -158,12 +162,18 @@ def test_ctrl_c_interrupts_a_long_run():
     child = subprocess.Popen(
         [sys.executable, "-c", program], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
-    assert child.stdout.readline().strip() == "started"
-    time.sleep(0.3)
-    sent = time.perf_counter()
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=30)
-    waited = time.perf_counter() - sent
+    try:
+        assert child.stdout.readline().strip() == "started"
+        time.sleep(0.3)
+        sent = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=30)
+        waited = time.perf_counter() - sent
+    finally:
+        # A child that did not stop is not left solving.
+        if child.poll() is None:
+            child.kill()
+            child.wait()
     assert child.returncode == 0, err
     assert out.strip() == "interrupted"
     assert waited < 5.0
