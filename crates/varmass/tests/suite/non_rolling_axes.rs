@@ -3,7 +3,8 @@
 //! asymmetric one with off-axis tanks, jets and a body-fixed couple) its
 //! right-hand side is the body-axes one transformed, its trajectory is the
 //! same, and its quantities (the body's own attitude and ω among them) are
-//! the same; a spinning Calisto flies the same flight with fewer steps.
+//! the same; the held particle's shortcut turns an off-axis centre of mass
+//! with the roll; a spinning Calisto flies the same flight with fewer steps.
 
 use std::sync::Arc;
 
@@ -318,4 +319,58 @@ fn spinning_calisto_flies_the_same_flight_in_non_rolling_axes_with_fewer_steps()
         rolling.3,
         body.3
     );
+}
+
+#[test]
+fn a_held_body_off_its_axis_takes_the_roll_in_the_particles_shortcut() {
+    // Nothing flows and the attitude is held (V.29): the integrator's
+    // right-hand side is the particle's shortcut, whose centre of mass must
+    // turn with the roll when it is off the non-rolling axis.
+    let low = Support::Free {
+        position_m: Vec3::new(1.0, -2.0, 0.2),
+        velocity_m_s: Vec3::new(30.0, 5.0, 80.0),
+    };
+    let mut body = RigidBody::new(low, tumbler(free()).dry)
+        .attitude(UnitQuat::from_euler_angles(0.3, -0.5, 0.9))
+        .force(Force::UniformGravity { gravity_m_s2: 9.81 })
+        .force(Force::Drag {
+            drag_coefficient: 0.8,
+            reference_area_m2: 2.0,
+            // A thin atmosphere (H = 1 m), so that where the centre of
+            // mass is shows in the drag.
+            density: varmass::model::Density::Exponential {
+                sea_level_kg_m3: 1.2,
+                scale_height_m: 1.0,
+            },
+            wind_m_s: Vec3::zeros(),
+        })
+        .non_rolling(axis())
+        .build()
+        .unwrap();
+    let (t, mut y) = body.start();
+    body.act(&varmass::model::ModelAction::HoldAttitude, t, &mut y)
+        .unwrap();
+    for phi in [0.0, 1.3, -40.0] {
+        y.as_mut_slice()[13] = phi;
+        let mut fast = y;
+        body.rhs(t, &y, &mut fast);
+        let mut general = vec![f64::NAN; body.state_len()];
+        body.general_rhs(t, y.as_slice(), &mut general);
+        for (j, (a, b)) in fast.as_slice().iter().zip(&general).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-14 * b.abs().max(1.0),
+                "φ = {phi}, {j}: {a} {b}"
+            );
+        }
+    }
+    // The drag at the centre of mass's height, which the roll moves: a
+    // different acceleration at another roll.
+    let accel = |phi: f64, body: &mut RigidBodySystem, y: &mut DynState| {
+        y.as_mut_slice()[13] = phi;
+        let mut d = *y;
+        body.rhs(t, y, &mut d);
+        vec3(d.as_slice(), 3)
+    };
+    let (a0, a1) = (accel(0.0, &mut body, &mut y), accel(1.3, &mut body, &mut y));
+    assert!((a0 - a1).norm() > 1e-6 * a0.norm(), "{a0:?} {a1:?}");
 }
