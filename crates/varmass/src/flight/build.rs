@@ -82,13 +82,18 @@ fn dry_centre_vertical_speed_m_s(axis_m: f64, y: &[f64]) -> f64 {
 }
 
 /// The inertial position of the centre of dry mass `dry_centre_m` (body
-/// axes) in a state, m.
+/// axes, on the rocket's axis z) in a state, m.
 pub(super) fn dry_centre_position_m(dry_centre_m: Vec3, y: &[f64]) -> Vec3 {
     Vec3::new(y[0], y[1], y[2]) + Flight::rotation(y) * dry_centre_m
 }
 
 impl Flight {
-    /// The attitude matrix of a state (body to inertial).
+    /// The attitude matrix of a state's quaternion y[6..10]: of the
+    /// non-rolling axes about the rocket's axis z (V.84), or of body axes
+    /// when the flight is built without them. Either carries every point of
+    /// the axis, where the flight's functions read the centre of dry mass,
+    /// as body axes do (R_a(φ) leaves the axis as it is), and likewise
+    /// ω × c with the state's ω, so these need no roll.
     fn rotation(y: &[f64]) -> Mat3 {
         let q = UnitQuat::new_normalize(Quat::new(y[6], y[7], y[8], y[9]));
         *q.to_rotation_matrix().matrix()

@@ -6,6 +6,7 @@
 
 use super::{l_mass, BodyCondition, RigidBodySystem, Role, StillMass};
 use crate::integrate::{DynState, State};
+use crate::math::Vec3;
 use crate::model::rigid::body::Support;
 use crate::model::simulation::at_least;
 use crate::model::{
@@ -125,13 +126,11 @@ impl Model for RigidBodySystem {
         self.fired.resize(self.events.len(), false);
         self.on_rail = self.config.rail.is_some();
         // Held at rest on the rail until it lifts off, when it starts at
-        // rest (V.28).
-        self.held_on_rail = match (&self.config.rail, &self.config.support) {
-            (Some(rail), Support::Free { velocity_m_s, .. }) => {
-                rail.direction.dot(velocity_m_s) <= 0.0
-            }
-            _ => false,
-        };
+        // rest (V.28): its position and velocity then stand still.
+        self.held_on_rail = matches!(
+            (&self.config.rail, &self.config.support),
+            (Some(_), Support::Free { velocity_m_s, .. }) if *velocity_m_s == Vec3::zeros()
+        );
         self.attitude_held = false;
         self.started_at_s.fill(self.config.start_time_s);
         self.dropped.fill(false);

@@ -100,16 +100,22 @@ impl Roll {
     }
 }
 
-/// sin x and cos x, to a few units in the last place of the reduced
-/// argument. Written here because the right-hand side of a spinning rocket
-/// takes it at every call for roll angles of hundreds of radians, where
-/// libm's `sin_cos` (about 100 instructions there) costs a few per cent of
-/// the whole flight. The reduction is Cody–Waite by π/2 in two parts
-/// (x − k π/2 with an error of about k · 1e-32 rad from the split, and
-/// 2.2e-16 |x| from rounding x itself, far below the state's own error in
-/// φ, rtol |φ|); the kernels on [−π/4, π/4] are fdlibm's `__kernel_sin`
-/// and `__kernel_cos` polynomials (musl, public domain), error < 1 ulp.
-/// Not for |x| beyond 1e9 (the split's k must stay exact).
+/// sin x and cos x, to a few units in the last place. Written here because
+/// the right-hand side of a spinning rocket takes it at every call for roll
+/// angles of hundreds of radians, where libm's `sin_cos` (about 100
+/// instructions there) costs a few per cent of the whole flight.
+///
+/// The reduction is Cody–Waite by π/2 with fdlibm's first split of π/2
+/// (33 bits, so k · PIO2_HI is exact for |k| < 2^20, and the rest): r =
+/// x − k π/2 to about k · 1e-26 rad, far below the state's own error in φ
+/// (rtol |φ|). Beyond |x| = 1e6 it is libm's. The kernels on [−π/4, π/4]
+/// are fdlibm's `__kernel_sin` and `__kernel_cos` polynomials, error below
+/// 1 ulp, whose coefficients and split are taken from fdlibm as musl carries
+/// them (`src/math/__sin.c`, `__cos.c`, `__rem_pio2.c`) under its notice:
+/// "Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+/// Developed at SunPro, a Sun Microsystems, Inc. business. Permission to
+/// use, copy, modify, and distribute this software is freely granted,
+/// provided that this notice is preserved."
 #[inline]
 // The constants as fdlibm prints them (each rounds to the f64 it names).
 #[allow(clippy::excessive_precision)]
